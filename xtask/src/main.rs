@@ -1,0 +1,3 @@
+//! xtask: project chores run as `cargo xtask <task>` (ci, tidy).
+
+fn main() {}
