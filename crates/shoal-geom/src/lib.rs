@@ -1,7 +1,22 @@
 //! shoal-geom: the world's geometry, the simulated sonar, perception (hits to convex hulls) and the
 //! geometric queries the planners use. It must not depend on any other shoal crate, do I/O, read a
 //! clock or own a random generator: randomness is passed in, seeded, by the caller.
+//!
+//! Only [`Sonar`] and the simulator's ground-truth checks read a [`World`]; everything a pilot
+//! decides from goes through a [`Scan`] and the [`Hull`]s of a [`HullMemory`].
 
+pub mod body;
+pub mod hull;
 pub mod math;
+pub mod perception;
+pub mod shape;
+pub mod sonar;
+pub mod world;
 
+pub use body::VehicleHull;
+pub use hull::{Hull, Tangents, passes_between, range_along};
 pub use math::{DVec2, Pose, angle_diff, deg, heading_of, heading_vector, wrap_angle};
+pub use perception::{HullMemory, PerceptionConfig, RememberedHull, cluster_hulls};
+pub use shape::{Obstacle, ObstacleShape, ShapeError};
+pub use sonar::{Scan, SectorLayout, Sonar, SonarConfig, SonarError, SonarHit, SonarNoise};
+pub use world::World;

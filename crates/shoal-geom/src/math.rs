@@ -62,7 +62,10 @@ pub struct Pose {
 impl Pose {
     /// A pose from a position and a heading (wrapped on the way in).
     pub fn new(position: DVec2, heading: f64) -> Self {
-        Self { position, heading: wrap_angle(heading) }
+        Self {
+            position,
+            heading: wrap_angle(heading),
+        }
     }
 
     /// Maps a point from this pose's body frame (x forward, y to port) to the world frame.

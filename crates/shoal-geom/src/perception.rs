@@ -1,0 +1,178 @@
+//! Perception: sonar returns in the world frame, clustered, each cluster modelled by its minimum
+//! convex polygon (paper §1), and a memory that keeps recently seen hulls so an obstacle beside the
+//! vehicle does not vanish when it leaves the fan.
+
+use crate::hull::Hull;
+use crate::sonar::{Scan, SonarError};
+
+/// Parameters of clustering and memory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerceptionConfig {
+    /// Two consecutive returns closer than this belong to one obstacle, m (typical 3).
+    pub link_distance: f64,
+    /// A hull not seen again for this long is forgotten, s (typical 30).
+    pub memory_s: f64,
+    /// A fresh hull this close to a remembered one is the same obstacle and is merged into it, m
+    /// (typical 1).
+    pub merge_distance: f64,
+}
+
+impl Default for PerceptionConfig {
+    fn default() -> Self {
+        Self {
+            link_distance: 3.0,
+            memory_s: 30.0,
+            merge_distance: 1.0,
+        }
+    }
+}
+
+impl PerceptionConfig {
+    /// Checks every field.
+    pub fn validate(self) -> Result<Self, SonarError> {
+        for (field, value) in [
+            ("link_distance", self.link_distance),
+            ("merge_distance", self.merge_distance),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(SonarError::Distance { field, value });
+            }
+        }
+        if !(self.memory_s.is_finite() && self.memory_s >= 0.0) {
+            return Err(SonarError::Noise {
+                field: "memory_s",
+                value: self.memory_s,
+                expected: "a finite time >= 0 s",
+            });
+        }
+        Ok(self)
+    }
+}
+
+/// Splits the scan's returns, taken in beam order, into clusters wherever two consecutive returns
+/// are farther apart than `link_distance`, and returns each cluster's convex hull.
+pub fn cluster_hulls(scan: &Scan, link_distance: f64) -> Vec<Hull> {
+    let mut hulls = Vec::new();
+    let mut cluster = Vec::new();
+    let mut previous = None;
+    for hit in &scan.hits {
+        let p = hit.point_in_world;
+        if let Some(q) = previous
+            && p.distance(q) > link_distance
+        {
+            hulls.extend(Hull::from_points(&cluster));
+            cluster.clear();
+        }
+        cluster.push(p);
+        previous = Some(p);
+    }
+    hulls.extend(Hull::from_points(&cluster));
+    hulls
+}
+
+/// A hull the vehicle remembers, with when it was first and last seen.
+#[derive(Debug, Clone)]
+pub struct RememberedHull {
+    /// The obstacle's hull, merged over sightings.
+    pub hull: Hull,
+    /// Simulation time of the first sighting, s.
+    pub first_seen_s: f64,
+    /// Simulation time of the latest sighting, s.
+    pub last_seen_s: f64,
+}
+
+/// The vehicle's picture of its surroundings: every hull seen within the memory time.
+#[derive(Debug, Clone, Default)]
+pub struct HullMemory {
+    config: PerceptionConfig,
+    remembered: Vec<RememberedHull>,
+    hulls: Vec<Hull>,
+}
+
+impl HullMemory {
+    /// An empty memory.
+    pub fn new(config: PerceptionConfig) -> Result<Self, SonarError> {
+        Ok(Self {
+            config: config.validate()?,
+            remembered: Vec::new(),
+            hulls: Vec::new(),
+        })
+    }
+
+    /// The remembered hulls with their times.
+    pub fn remembered(&self) -> &[RememberedHull] {
+        &self.remembered
+    }
+
+    /// The remembered hulls alone, for the planners' queries.
+    pub fn hulls(&self) -> &[Hull] {
+        &self.hulls
+    }
+
+    /// Folds a new scan made at time `now_s` into the memory:
+    /// 1. hulls not seen for longer than the memory time are forgotten;
+    /// 2. a remembered hull the sonar now sees through (its vertices in the fan, every beam toward
+    ///    them reaching farther than them) is forgotten: it was a moving body or a false return;
+    /// 3. each fresh cluster hull is merged into the remembered hulls within the merge distance,
+    ///    or remembered as a new obstacle.
+    pub fn update(&mut self, now_s: f64, scan: &Scan) {
+        let fresh = cluster_hulls(scan, self.config.link_distance);
+        let memory_s = self.config.memory_s;
+        let tolerance = self.config.merge_distance.max(self.config.link_distance);
+        self.remembered.retain(|r| {
+            now_s - r.last_seen_s <= memory_s && !seen_through(scan, &r.hull, tolerance)
+        });
+        for hull in fresh {
+            let mut merged = RememberedHull {
+                hull,
+                first_seen_s: now_s,
+                last_seen_s: now_s,
+            };
+            let mut i = 0;
+            while i < self.remembered.len() {
+                if self.remembered[i].hull.gap(&merged.hull) <= self.config.merge_distance {
+                    let old = self.remembered.swap_remove(i);
+                    merged.hull = merged.hull.merged(&old.hull);
+                    merged.first_seen_s = merged.first_seen_s.min(old.first_seen_s);
+                } else {
+                    i += 1;
+                }
+            }
+            self.remembered.push(merged);
+        }
+        self.hulls.clear();
+        self.hulls
+            .extend(self.remembered.iter().map(|r| r.hull.clone()));
+    }
+}
+
+/// Whether the scan looked past every vertex of the hull that lies in its fan and range.
+fn seen_through(scan: &Scan, hull: &Hull, tolerance: f64) -> bool {
+    let Some(layout) = scan.layout() else {
+        return false;
+    };
+    let beams = scan.beam_ranges.len();
+    if beams == 0 {
+        return false;
+    }
+    let beam_width = layout.opening() / beams as f64;
+    let mut visible = 0;
+    for v in hull.vertices() {
+        let offset = *v - scan.pose.position;
+        let dist = offset.length();
+        if dist >= scan.max_range - tolerance {
+            continue;
+        }
+        let bearing = crate::math::angle_diff(crate::math::heading_of(offset), scan.pose.heading);
+        let from_port = 0.5 * layout.opening() - bearing;
+        if !(0.0..layout.opening()).contains(&from_port) {
+            continue;
+        }
+        let k = ((from_port / beam_width) as usize).min(beams - 1);
+        if scan.beam_ranges[k] <= dist + tolerance {
+            return false;
+        }
+        visible += 1;
+    }
+    visible > 0
+}

@@ -1,0 +1,359 @@
+//! Obstacles as the paper's simulator has them: cylinders (circles at the operating depth), cuboids
+//! (rotated rectangles) and irregular polygons, possibly non-convex (a seamount's contour).
+//!
+//! Each obstacle keeps its parry collider next to the user-facing description, so the sonar and the
+//! ground-truth checks share one exact geometry.
+
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::math::Pose as Iso;
+use parry2d_f64::query::{PointQuery, Ray, RayCast};
+use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Polyline};
+use parry2d_f64::utils::point_in_poly2d;
+
+use crate::math::DVec2;
+
+/// Why an obstacle description was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShapeError {
+    /// A coordinate or size is NaN or infinite.
+    #[error("{field} must be finite, got {value}")]
+    NonFinite {
+        /// The offending field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A radius or half-extent is zero or negative.
+    #[error("{field} must be positive, got {value} m")]
+    NonPositive {
+        /// The offending field.
+        field: &'static str,
+        /// Its value in metres.
+        value: f64,
+    },
+    /// A polygon needs at least three distinct vertices.
+    #[error("polygon needs at least 3 distinct vertices, got {count}")]
+    TooFewVertices {
+        /// How many distinct vertices were given.
+        count: usize,
+    },
+    /// The polygon encloses no area (all vertices on a line).
+    #[error("polygon has zero area (its vertices are collinear)")]
+    ZeroArea,
+    /// Two non-adjacent edges cross, so the polygon has no well-defined inside.
+    #[error("polygon edges {first} and {second} cross; the outline must be simple")]
+    SelfIntersecting {
+        /// Index of the first edge (from vertex `first` to `first + 1`).
+        first: usize,
+        /// Index of the second edge.
+        second: usize,
+    },
+}
+
+/// What an obstacle is, as a user describes it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ObstacleShape {
+    /// A vertical cylinder, seen at the operating depth as a circle.
+    Circle {
+        /// Centre in the world frame, m.
+        center: DVec2,
+        /// Radius, m.
+        radius: f64,
+    },
+    /// A cuboid, seen at the operating depth as a rotated rectangle.
+    Rect {
+        /// Centre in the world frame, m.
+        center: DVec2,
+        /// Half of the side lengths along the rectangle's own axes, m.
+        half_extents: DVec2,
+        /// Rotation of the rectangle's x axis from world +x, rad.
+        rotation: f64,
+    },
+    /// An irregular obstacle: a simple polygon, counter-clockwise, convex or not.
+    Polygon {
+        /// Vertices in the world frame, counter-clockwise, without repeating the first.
+        vertices: Vec<DVec2>,
+    },
+}
+
+#[derive(Debug, Clone)]
+enum Collider {
+    Ball(Ball, Iso),
+    Cuboid(Cuboid, Iso),
+    Convex(ConvexPolygon),
+    /// A non-convex outline: rays and distances use the closed polyline, inside tests use the
+    /// vertex loop.
+    Concave(Polyline),
+}
+
+/// A validated obstacle with its exact geometry and bounds.
+#[derive(Debug, Clone)]
+pub struct Obstacle {
+    shape: ObstacleShape,
+    collider: Collider,
+    aabb: Aabb,
+    bounding_center: DVec2,
+    bounding_radius: f64,
+}
+
+fn finite(field: &'static str, value: f64) -> Result<f64, ShapeError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ShapeError::NonFinite { field, value })
+    }
+}
+
+fn positive(field: &'static str, value: f64) -> Result<f64, ShapeError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ShapeError::NonPositive { field, value })
+    }
+}
+
+/// Twice the signed area of a vertex loop (positive when counter-clockwise).
+pub(crate) fn twice_signed_area(vertices: &[DVec2]) -> f64 {
+    let n = vertices.len();
+    (0..n)
+        .map(|i| vertices[i].perp_dot(vertices[(i + 1) % n]))
+        .sum()
+}
+
+fn segments_cross(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
+    let d1 = (a1 - a0).perp_dot(b0 - a0);
+    let d2 = (a1 - a0).perp_dot(b1 - a0);
+    let d3 = (b1 - b0).perp_dot(a0 - b0);
+    let d4 = (b1 - b0).perp_dot(a1 - b0);
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    // Touching or collinear overlap also makes the outline non-simple.
+    let on = |p: DVec2, q0: DVec2, q1: DVec2, d: f64| {
+        d == 0.0
+            && p.x >= q0.x.min(q1.x)
+            && p.x <= q0.x.max(q1.x)
+            && p.y >= q0.y.min(q1.y)
+            && p.y <= q0.y.max(q1.y)
+    };
+    on(b0, a0, a1, d1) || on(b1, a0, a1, d2) || on(a0, b0, b1, d3) || on(a1, b0, b1, d4)
+}
+
+fn is_convex_ccw(vertices: &[DVec2]) -> bool {
+    let n = vertices.len();
+    (0..n).all(|i| {
+        let a = vertices[i];
+        let b = vertices[(i + 1) % n];
+        let c = vertices[(i + 2) % n];
+        (b - a).perp_dot(c - b) >= 0.0
+    })
+}
+
+impl Obstacle {
+    /// A cylinder of `radius` metres centred at `center`.
+    pub fn circle(center: DVec2, radius: f64) -> Result<Self, ShapeError> {
+        finite("center.x", center.x)?;
+        finite("center.y", center.y)?;
+        positive("radius", radius)?;
+        let iso = Iso::from_translation(center);
+        let ball = Ball::new(radius);
+        let aabb = ball.aabb(&iso);
+        Ok(Self {
+            shape: ObstacleShape::Circle { center, radius },
+            collider: Collider::Ball(ball, iso),
+            aabb,
+            bounding_center: center,
+            bounding_radius: radius,
+        })
+    }
+
+    /// A rectangle with the given centre, half extents and rotation (rad).
+    pub fn rect(center: DVec2, half_extents: DVec2, rotation: f64) -> Result<Self, ShapeError> {
+        finite("center.x", center.x)?;
+        finite("center.y", center.y)?;
+        positive("half_extents.x", half_extents.x)?;
+        positive("half_extents.y", half_extents.y)?;
+        finite("rotation", rotation)?;
+        let iso = Iso::new(center, rotation);
+        let cuboid = Cuboid::new(half_extents);
+        let aabb = cuboid.aabb(&iso);
+        Ok(Self {
+            shape: ObstacleShape::Rect {
+                center,
+                half_extents,
+                rotation,
+            },
+            collider: Collider::Cuboid(cuboid, iso),
+            aabb,
+            bounding_center: center,
+            bounding_radius: half_extents.length(),
+        })
+    }
+
+    /// A simple polygon (convex or not). Clockwise input is reversed to counter-clockwise;
+    /// repeated consecutive vertices and a closing repeat of the first vertex are dropped.
+    pub fn polygon(vertices: &[DVec2]) -> Result<Self, ShapeError> {
+        for v in vertices {
+            finite("vertex.x", v.x)?;
+            finite("vertex.y", v.y)?;
+        }
+        let mut loop_: Vec<DVec2> = Vec::with_capacity(vertices.len());
+        for &v in vertices {
+            if loop_.last() != Some(&v) {
+                loop_.push(v);
+            }
+        }
+        while loop_.len() > 1 && loop_.first() == loop_.last() {
+            loop_.pop();
+        }
+        if loop_.len() < 3 {
+            return Err(ShapeError::TooFewVertices { count: loop_.len() });
+        }
+        let area2 = twice_signed_area(&loop_);
+        if area2 == 0.0 || !area2.is_finite() {
+            return Err(ShapeError::ZeroArea);
+        }
+        if area2 < 0.0 {
+            loop_.reverse();
+        }
+        let n = loop_.len();
+        for i in 0..n {
+            for j in (i + 1)..n {
+                let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+                if adjacent {
+                    continue;
+                }
+                if segments_cross(loop_[i], loop_[(i + 1) % n], loop_[j], loop_[(j + 1) % n]) {
+                    return Err(ShapeError::SelfIntersecting {
+                        first: i,
+                        second: j,
+                    });
+                }
+            }
+        }
+        let (mins, maxs) = loop_.iter().fold(
+            (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+            |(lo, hi), &v| (lo.min(v), hi.max(v)),
+        );
+        let aabb = Aabb::new(mins, maxs);
+        let bounding_center = (mins + maxs) * 0.5;
+        let bounding_radius = loop_
+            .iter()
+            .map(|v| v.distance(bounding_center))
+            .fold(0.0, f64::max);
+        let collider = if is_convex_ccw(&loop_) {
+            match ConvexPolygon::from_convex_polyline_unmodified(loop_.clone()) {
+                Some(poly) => Collider::Convex(poly),
+                None => return Err(ShapeError::ZeroArea),
+            }
+        } else {
+            let indices = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
+            Collider::Concave(Polyline::new(loop_.clone(), Some(indices)))
+        };
+        Ok(Self {
+            shape: ObstacleShape::Polygon { vertices: loop_ },
+            collider,
+            aabb,
+            bounding_center,
+            bounding_radius,
+        })
+    }
+
+    /// The description this obstacle was built from (normalised for polygons).
+    pub fn shape(&self) -> &ObstacleShape {
+        &self.shape
+    }
+
+    /// World-frame axis-aligned bounds: `(mins, maxs)`.
+    pub fn bounds(&self) -> (DVec2, DVec2) {
+        (self.aabb.mins, self.aabb.maxs)
+    }
+
+    pub(crate) fn aabb(&self) -> Aabb {
+        self.aabb
+    }
+
+    /// A circle containing the whole obstacle: `(centre, radius)`. Used for angular culling.
+    pub fn bounding_circle(&self) -> (DVec2, f64) {
+        (self.bounding_center, self.bounding_radius)
+    }
+
+    /// Whether the point is inside or on the obstacle.
+    pub fn contains(&self, point: DVec2) -> bool {
+        match &self.collider {
+            Collider::Ball(s, iso) => s.contains_point(iso, point),
+            Collider::Cuboid(s, iso) => s.contains_point(iso, point),
+            Collider::Convex(s) => s.contains_local_point(point),
+            Collider::Concave(_) => match &self.shape {
+                ObstacleShape::Polygon { vertices } => point_in_poly2d(point, vertices),
+                _ => false,
+            },
+        }
+    }
+
+    /// Distance from the point to the obstacle; 0 when the point is inside.
+    pub fn distance_to_point(&self, point: DVec2) -> f64 {
+        match &self.collider {
+            Collider::Ball(s, iso) => s.distance_to_point(iso, point, true),
+            Collider::Cuboid(s, iso) => s.distance_to_point(iso, point, true),
+            Collider::Convex(s) => s.distance_to_local_point(point, true),
+            Collider::Concave(s) => {
+                if self.contains(point) {
+                    0.0
+                } else {
+                    s.distance_to_local_point(point, false)
+                }
+            }
+        }
+    }
+
+    /// Range along the unit direction `dir` from `origin` to the obstacle's surface, if it is hit
+    /// within `max_range`. A ray starting inside the obstacle hits at range 0 (it is solid).
+    pub fn cast_ray(&self, origin: DVec2, dir: DVec2, max_range: f64) -> Option<f64> {
+        let ray = Ray::new(origin, dir);
+        match &self.collider {
+            Collider::Ball(s, iso) => s.cast_ray(iso, &ray, max_range, true),
+            Collider::Cuboid(s, iso) => s.cast_ray(iso, &ray, max_range, true),
+            Collider::Convex(s) => s.cast_local_ray(&ray, max_range, true),
+            Collider::Concave(s) => {
+                if self.contains(origin) {
+                    Some(0.0)
+                } else {
+                    s.cast_local_ray(&ray, max_range, false)
+                }
+            }
+        }
+    }
+
+    /// A closed outline for drawing: the polygon itself, or a circle sampled at `segments` points.
+    pub fn outline(&self, segments: usize) -> Vec<DVec2> {
+        match &self.shape {
+            ObstacleShape::Circle { center, radius } => {
+                let n = segments.max(8);
+                (0..n)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / n as f64;
+                        *center + DVec2::from_angle(a) * *radius
+                    })
+                    .collect()
+            }
+            ObstacleShape::Rect {
+                center,
+                half_extents,
+                rotation,
+            } => {
+                let rot = DVec2::from_angle(*rotation);
+                [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                    .iter()
+                    .map(|&(sx, sy)| {
+                        *center + rot.rotate(DVec2::new(sx * half_extents.x, sy * half_extents.y))
+                    })
+                    .collect()
+            }
+            ObstacleShape::Polygon { vertices } => vertices.clone(),
+        }
+    }
+}

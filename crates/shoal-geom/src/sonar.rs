@@ -1,0 +1,451 @@
+//! The forward-looking sonar (paper §1, Fig. 1): a fan of beams split into N sectors, cast against
+//! the true world and the other vehicles' hulls, with optional seeded range noise, dropout and
+//! clutter.
+//!
+//! Sector i (0-based here, i + 1 in the paper) spans body bearings
+//! `[+h - w i, +h - w (i + 1))`, port to starboard, with `h` half the opening and `w = opening / N`;
+//! its representative bearing is the middle. Each sector holds `beams_per_sector` beams at the
+//! middles of equal sub-intervals, so with an odd count one beam lies on the sector's heading.
+//!
+//! The scan culls once: the broad phase gives the obstacles near the vehicle, each obstacle's
+//! bounding circle gives the angular interval of beams it can hit, and each beam is cast only
+//! against the obstacles whose interval covers it.
+
+use std::f64::consts::TAU;
+
+use rand::{Rng, RngExt};
+use rand_distr::{Distribution, Normal};
+
+use crate::body::VehicleHull;
+use crate::math::{DVec2, Pose, heading_vector, wrap_angle};
+use crate::world::World;
+
+/// Why a sonar or sector configuration was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SonarError {
+    /// The opening angle is not in (0, 360] degrees.
+    #[error("opening must be in (0, 360] degrees, got {degrees} degrees")]
+    Opening {
+        /// The opening given, in degrees.
+        degrees: f64,
+    },
+    /// A count (sectors, beams per sector) is zero.
+    #[error("{field} must be at least 1, got 0")]
+    ZeroCount {
+        /// The offending field.
+        field: &'static str,
+    },
+    /// A distance is not positive and finite.
+    #[error("{field} must be a positive finite distance, got {value} m")]
+    Distance {
+        /// The offending field.
+        field: &'static str,
+        /// Its value in metres.
+        value: f64,
+    },
+    /// A noise parameter is out of its range.
+    #[error("{field} must be {expected}, got {value}")]
+    Noise {
+        /// The offending field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The admissible range, in words.
+        expected: &'static str,
+    },
+}
+
+/// How the fan is divided: opening angle and number of sectors (the paper's N).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectorLayout {
+    opening: f64,
+    count: usize,
+}
+
+impl SectorLayout {
+    /// A layout of `count` sectors over `opening` radians, `0 < opening <= 2 pi`.
+    pub fn new(opening: f64, count: usize) -> Result<Self, SonarError> {
+        if !(opening.is_finite() && opening > 0.0 && opening <= TAU + 1e-12) {
+            return Err(SonarError::Opening {
+                degrees: opening.to_degrees(),
+            });
+        }
+        if count == 0 {
+            return Err(SonarError::ZeroCount { field: "sectors" });
+        }
+        Ok(Self {
+            opening: opening.min(TAU),
+            count,
+        })
+    }
+
+    /// The fan's total opening, rad.
+    pub fn opening(&self) -> f64 {
+        self.opening
+    }
+
+    /// Number of sectors N.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Angular width of one sector, rad.
+    pub fn sector_width(&self) -> f64 {
+        self.opening / self.count as f64
+    }
+
+    /// Representative bearing of sector `i` (0-based) relative to the heading, rad:
+    /// `+h - w (i + 1/2)`, so sector 0 is the port-most.
+    pub fn sector_bearing(&self, i: usize) -> f64 {
+        0.5 * self.opening - self.sector_width() * (i as f64 + 0.5)
+    }
+
+    /// The sector whose interval `[+h - w i, +h - w (i + 1))` contains the body bearing, if any.
+    pub fn sector_of_bearing(&self, bearing_in_body: f64) -> Option<usize> {
+        let b = wrap_angle(bearing_in_body);
+        let from_port = 0.5 * self.opening - b; // in [0, opening) inside the fan
+        if !(0.0..self.opening).contains(&from_port) {
+            // A full circle has its seam behind the vehicle: fold it back in.
+            if self.opening >= TAU && from_port < 0.0 {
+                return Some(0);
+            }
+            return None;
+        }
+        Some(((from_port / self.sector_width()) as usize).min(self.count - 1))
+    }
+}
+
+/// Optional imperfections of the sonar. All zero means an ideal sensor.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SonarNoise {
+    /// Standard deviation of Gaussian range noise on each return, m (typical 0.1–0.5).
+    pub range_sigma: f64,
+    /// Probability that a beam's return is lost, in [0, 1] (typical 0.01).
+    pub dropout_probability: f64,
+    /// Probability that a beam reports a false return at a uniform range short of its true one,
+    /// in [0, 1] (typical 0.005).
+    pub clutter_probability: f64,
+}
+
+/// The sonar as configured by a user; validated into a [`Sonar`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SonarConfig {
+    /// Horizontal opening, rad (130 deg for the paper's sonar).
+    pub opening: f64,
+    /// Maximum range D1, m.
+    pub max_range: f64,
+    /// Number of sectors N the planner evaluates.
+    pub sectors: usize,
+    /// Beams cast per sector (3 is a good default; odd puts a beam on each sector heading).
+    pub beams_per_sector: usize,
+    /// Imperfections; `SonarNoise::default()` is ideal.
+    pub noise: SonarNoise,
+}
+
+impl Default for SonarConfig {
+    fn default() -> Self {
+        Self {
+            opening: 130f64.to_radians(),
+            max_range: 60.0,
+            sectors: 64,
+            beams_per_sector: 3,
+            noise: SonarNoise::default(),
+        }
+    }
+}
+
+impl SonarConfig {
+    /// A preset like a Blueview P900-130: 130 deg opening, 100 m range.
+    pub fn p900_130() -> Self {
+        Self {
+            max_range: 100.0,
+            ..Self::default()
+        }
+    }
+}
+
+/// A validated sonar model.
+#[derive(Debug, Clone)]
+pub struct Sonar {
+    layout: SectorLayout,
+    max_range: f64,
+    beams_per_sector: usize,
+    noise: SonarNoise,
+    /// Beam bearings in the body frame, port to starboard.
+    beam_bearings: Vec<f64>,
+    normal: Option<Normal<f64>>,
+}
+
+impl Sonar {
+    /// Validates the configuration.
+    pub fn new(config: SonarConfig) -> Result<Self, SonarError> {
+        let layout = SectorLayout::new(config.opening, config.sectors)?;
+        if !(config.max_range.is_finite() && config.max_range > 0.0) {
+            return Err(SonarError::Distance {
+                field: "max_range",
+                value: config.max_range,
+            });
+        }
+        if config.beams_per_sector == 0 {
+            return Err(SonarError::ZeroCount {
+                field: "beams_per_sector",
+            });
+        }
+        let n = config.noise;
+        if !(n.range_sigma.is_finite() && n.range_sigma >= 0.0) {
+            return Err(SonarError::Noise {
+                field: "noise.range_sigma",
+                value: n.range_sigma,
+                expected: "a finite standard deviation >= 0 m",
+            });
+        }
+        for (field, value) in [
+            ("noise.dropout_probability", n.dropout_probability),
+            ("noise.clutter_probability", n.clutter_probability),
+        ] {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(SonarError::Noise {
+                    field,
+                    value,
+                    expected: "a probability in [0, 1]",
+                });
+            }
+        }
+        let beams = config.sectors * config.beams_per_sector;
+        let beam_width = layout.opening() / beams as f64;
+        let beam_bearings = (0..beams)
+            .map(|k| 0.5 * layout.opening() - beam_width * (k as f64 + 0.5))
+            .collect();
+        let normal = if n.range_sigma > 0.0 {
+            Normal::new(0.0, n.range_sigma).ok()
+        } else {
+            None
+        };
+        Ok(Self {
+            layout,
+            max_range: config.max_range,
+            beams_per_sector: config.beams_per_sector,
+            noise: n,
+            beam_bearings,
+            normal,
+        })
+    }
+
+    /// The sector layout (opening, N).
+    pub fn layout(&self) -> SectorLayout {
+        self.layout
+    }
+
+    /// Maximum range D1, m.
+    pub fn max_range(&self) -> f64 {
+        self.max_range
+    }
+
+    /// Beams per sector.
+    pub fn beams_per_sector(&self) -> usize {
+        self.beams_per_sector
+    }
+
+    /// Bearings of all beams in the body frame, port to starboard, rad.
+    pub fn beam_bearings(&self) -> &[f64] {
+        &self.beam_bearings
+    }
+
+    /// Scans from `pose` and returns a fresh [`Scan`]. See [`Sonar::scan_into`].
+    pub fn scan<R: Rng + ?Sized>(
+        &self,
+        world: &World,
+        others: &[VehicleHull],
+        pose: &Pose,
+        rng: &mut R,
+    ) -> Scan {
+        let mut scan = Scan::default();
+        self.scan_into(world, others, pose, rng, &mut scan);
+        scan
+    }
+
+    /// Scans from `pose` against the world's obstacles and the other vehicles' hulls, writing into
+    /// `out` (its buffers are reused, so a steady loop allocates nothing). `rng` is drawn from only
+    /// when noise is configured.
+    pub fn scan_into<R: Rng + ?Sized>(
+        &self,
+        world: &World,
+        others: &[VehicleHull],
+        pose: &Pose,
+        rng: &mut R,
+        out: &mut Scan,
+    ) {
+        let beams = self.beam_bearings.len();
+        out.pose = *pose;
+        out.max_range = self.max_range;
+        out.layout = Some(self.layout);
+        out.beams_per_sector = self.beams_per_sector;
+        out.beam_ranges.clear();
+        out.beam_ranges.resize(beams, self.max_range);
+        out.beam_hit.clear();
+        out.beam_hit.resize(beams, false);
+
+        let origin = pose.position;
+        world.for_each_near(origin, self.max_range, |_, obstacle| {
+            let (center, radius) = obstacle.bounding_circle();
+            self.cast_covered(origin, pose.heading, center, radius, out, |o, d, max| {
+                obstacle.cast_ray(o, d, max)
+            });
+        });
+        for hull in others {
+            let (center, radius) = hull.bounding_circle();
+            self.cast_covered(origin, pose.heading, center, radius, out, |o, d, max| {
+                hull.cast_ray(o, d, max)
+            });
+        }
+        self.apply_noise(rng, out);
+        out.finish();
+    }
+
+    /// Casts the beams that can meet a body bounded by the circle (`center`, `radius`).
+    fn cast_covered(
+        &self,
+        origin: DVec2,
+        heading: f64,
+        center: DVec2,
+        radius: f64,
+        out: &mut Scan,
+        cast: impl Fn(DVec2, DVec2, f64) -> Option<f64>,
+    ) {
+        let to_center = center - origin;
+        let dist = to_center.length();
+        if dist - radius > self.max_range {
+            return;
+        }
+        let beams = self.beam_bearings.len();
+        let beam_width = self.layout.opening() / beams as f64;
+        let half_opening = 0.5 * self.layout.opening();
+        let cast_range = |first: usize, last: usize, out: &mut Scan| {
+            for k in first..=last {
+                let dir = heading_vector(heading + self.beam_bearings[k]);
+                if let Some(range) = cast(origin, dir, out.beam_ranges[k]) {
+                    out.beam_ranges[k] = range.min(out.beam_ranges[k]);
+                    out.beam_hit[k] = true;
+                }
+            }
+        };
+        if dist <= radius {
+            cast_range(0, beams - 1, out);
+            return;
+        }
+        let bearing = wrap_angle(to_center.y.atan2(to_center.x) - heading);
+        // A hair wider than the tangents, so rounding never drops a grazing beam.
+        let half = (radius / dist).asin() + 1e-9;
+        // The interval may straddle the seam at +-pi; try it at each of its three images.
+        for shift in [-TAU, 0.0, TAU] {
+            let lo = bearing - half + shift;
+            let hi = bearing + half + shift;
+            // Beam k sits at bearing h - w (k + 1/2): k = (h - b) / w - 1/2.
+            let k_first = ((half_opening - hi) / beam_width - 0.5).ceil().max(0.0);
+            let k_last = ((half_opening - lo) / beam_width - 0.5)
+                .floor()
+                .min(beams as f64 - 1.0);
+            if k_first <= k_last {
+                cast_range(k_first as usize, k_last as usize, out);
+            }
+        }
+    }
+
+    fn apply_noise<R: Rng + ?Sized>(&self, rng: &mut R, out: &mut Scan) {
+        let n = self.noise;
+        if n.range_sigma == 0.0 && n.dropout_probability == 0.0 && n.clutter_probability == 0.0 {
+            return;
+        }
+        for k in 0..out.beam_ranges.len() {
+            if out.beam_hit[k] {
+                if n.dropout_probability > 0.0 && rng.random_bool(n.dropout_probability) {
+                    out.beam_hit[k] = false;
+                    out.beam_ranges[k] = self.max_range;
+                } else if let Some(normal) = &self.normal {
+                    let noisy = out.beam_ranges[k] + normal.sample(rng);
+                    out.beam_ranges[k] = noisy.clamp(0.0, self.max_range);
+                }
+            }
+            if n.clutter_probability > 0.0 && rng.random_bool(n.clutter_probability) {
+                out.beam_ranges[k] *= rng.random::<f64>();
+                out.beam_hit[k] = true;
+            }
+        }
+    }
+}
+
+/// One sonar ping: per-beam ranges, per-sector minimum ranges D_i and the returns in world frame.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scan {
+    /// Where the sonar was, and which way it looked.
+    pub pose: Pose,
+    /// D1, m: the range reported by a beam without a return.
+    pub max_range: f64,
+    /// Per-beam range, m, port to starboard; `max_range` when the beam saw nothing.
+    pub beam_ranges: Vec<f64>,
+    /// Per beam: whether it returned an echo.
+    pub beam_hit: Vec<bool>,
+    /// Per-sector D_i, m: the minimum over the sector's beams.
+    pub sector_ranges: Vec<f64>,
+    /// The returns in the world frame, in beam order.
+    pub hits: Vec<SonarHit>,
+    layout: Option<SectorLayout>,
+    beams_per_sector: usize,
+}
+
+/// One echo.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SonarHit {
+    /// Index of the beam that saw it.
+    pub beam: usize,
+    /// Range along the beam, m.
+    pub range: f64,
+    /// Where it is, world frame.
+    pub point_in_world: DVec2,
+}
+
+impl Scan {
+    /// The sector layout of the sonar that made this scan (`None` for an empty default scan).
+    pub fn layout(&self) -> Option<SectorLayout> {
+        self.layout
+    }
+
+    /// Whether any beam returned an echo: the paper's "obstacle in the field of view".
+    pub fn sees_anything(&self) -> bool {
+        !self.hits.is_empty()
+    }
+
+    /// The range measured along a world heading, if it lies inside the fan: the D_i of the sector
+    /// containing it.
+    pub fn range_along(&self, heading_in_world: f64) -> Option<f64> {
+        let layout = self.layout?;
+        let sector = layout.sector_of_bearing(heading_in_world - self.pose.heading)?;
+        self.sector_ranges.get(sector).copied()
+    }
+
+    fn finish(&mut self) {
+        let Some(layout) = self.layout else { return };
+        let per = self.beams_per_sector.max(1);
+        self.sector_ranges.clear();
+        self.sector_ranges.extend(
+            self.beam_ranges
+                .chunks(per)
+                .map(|c| c.iter().copied().fold(f64::INFINITY, f64::min)),
+        );
+        debug_assert_eq!(self.sector_ranges.len(), layout.count());
+        self.hits.clear();
+        let origin = self.pose.position;
+        let bw = layout.opening() / self.beam_ranges.len() as f64;
+        for (k, (&range, &hit)) in self.beam_ranges.iter().zip(&self.beam_hit).enumerate() {
+            if hit {
+                let bearing = 0.5 * layout.opening() - bw * (k as f64 + 0.5);
+                let point_in_world = origin + heading_vector(self.pose.heading + bearing) * range;
+                self.hits.push(SonarHit {
+                    beam: k,
+                    range,
+                    point_in_world,
+                });
+            }
+        }
+    }
+}

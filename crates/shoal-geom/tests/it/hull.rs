@@ -1,0 +1,117 @@
+use proptest::prelude::*;
+use shoal_geom::{DVec2, Hull, passes_between, range_along, wrap_angle};
+
+fn points() -> impl Strategy<Value = Vec<DVec2>> {
+    prop::collection::vec(
+        (-20.0..20.0f64, -20.0..20.0f64).prop_map(|(x, y)| DVec2::new(x, y)),
+        1..30,
+    )
+}
+
+fn square(center: DVec2, half: f64) -> Hull {
+    let h = DVec2::splat(half);
+    Hull::from_points(&[
+        center - h,
+        center + DVec2::new(half, -half),
+        center + h,
+        center + DVec2::new(-half, half),
+    ])
+    .unwrap()
+}
+
+proptest! {
+    #[test]
+    fn hull_of_hits_contains_every_hit(pts in points()) {
+        let hull = Hull::from_points(&pts).unwrap();
+        for p in &pts {
+            prop_assert!(hull.distance_to_point(*p) < 1e-9, "{p:?} outside");
+        }
+    }
+
+    #[test]
+    fn gap_is_symmetric_and_zero_on_overlap(a in points(), b in points(), shift in -30.0..30.0f64) {
+        let a = Hull::from_points(&a).unwrap();
+        let b: Vec<DVec2> = b.iter().map(|p| *p + DVec2::new(shift, 0.0)).collect();
+        let b = Hull::from_points(&b).unwrap();
+        let (ab, ba) = (a.gap(&b), b.gap(&a));
+        prop_assert!((ab - ba).abs() < 1e-9);
+        prop_assert!(ab >= 0.0);
+        if a.vertices().iter().any(|v| b.contains(*v)) || b.vertices().iter().any(|v| a.contains(*v)) {
+            prop_assert!(ab < 1e-9);
+        }
+        prop_assert!(a.gap(&a) < 1e-12);
+    }
+
+    #[test]
+    fn tangents_bound_every_vertex(pts in points(), fx in -60.0..60.0f64, fy in 25.0..60.0f64) {
+        let hull = Hull::from_points(&pts).unwrap();
+        let from = DVec2::new(fx, fy);
+        let t = hull.tangents(from).unwrap();
+        for v in hull.vertices() {
+            let h = shoal_geom::heading_of(*v - from);
+            prop_assert!(t.covers(h) || (wrap_angle(h - t.right)).abs() < 1e-9 || (wrap_angle(h - t.left)).abs() < 1e-9);
+        }
+        // Just outside the tangents the hull is missed.
+        let miss = |h: f64| range_along(from, h, std::slice::from_ref(&hull), 500.0).is_none();
+        prop_assert!(miss(t.left + 1e-6) && miss(t.right - 1e-6));
+    }
+}
+
+#[test]
+fn range_along_meets_the_nearest_hull() {
+    let hulls = [
+        square(DVec2::new(10.0, 0.0), 1.0),
+        square(DVec2::new(20.0, 0.0), 1.0),
+    ];
+    let r = range_along(DVec2::ZERO, 0.0, &hulls, 100.0).unwrap();
+    assert!((r - 9.0).abs() < 1e-12);
+    assert_eq!(range_along(DVec2::ZERO, 1.0, &hulls, 100.0), None);
+    assert_eq!(range_along(DVec2::ZERO, 0.0, &hulls, 5.0), None);
+}
+
+#[test]
+fn degenerate_hulls_still_answer() {
+    let point = Hull::from_points(&[DVec2::new(5.0, 0.0)]).unwrap();
+    assert_eq!(point.vertices().len(), 1);
+    assert!(
+        (range_along(DVec2::ZERO, 0.0, std::slice::from_ref(&point), 10.0).unwrap() - 4.95).abs()
+            < 1e-9
+    );
+    let line = Hull::from_points(&[
+        DVec2::new(5.0, -1.0),
+        DVec2::new(5.0, 0.0),
+        DVec2::new(5.0, 1.0),
+    ])
+    .unwrap();
+    assert_eq!(line.vertices().len(), 2);
+    assert!(
+        (range_along(DVec2::ZERO, 0.0, std::slice::from_ref(&line), 10.0).unwrap() - 5.0).abs()
+            < 1e-9
+    );
+    assert!((point.gap(&line) - 0.0).abs() < 0.06);
+}
+
+#[test]
+fn heading_through_a_gap_passes_between() {
+    // Two squares 20 m ahead, at y = +6 and y = -6, 4 m wide each: the gap is 8 m.
+    let port = square(DVec2::new(20.0, 6.0), 2.0);
+    let stbd = square(DVec2::new(20.0, -6.0), 2.0);
+    assert!((port.gap(&stbd) - 8.0).abs() < 1e-12);
+    assert!(passes_between(DVec2::ZERO, 0.0, &port, &stbd));
+    assert!(passes_between(DVec2::ZERO, 0.0, &stbd, &port));
+    // Aimed at one of them, or past both on one side: not between.
+    assert!(!passes_between(
+        DVec2::ZERO,
+        (6.0f64 / 20.0).atan(),
+        &port,
+        &stbd
+    ));
+    assert!(!passes_between(DVec2::ZERO, 1.2, &port, &stbd));
+    // Facing away: the obstacles are behind, not on either side of the way ahead.
+    assert!(!passes_between(
+        DVec2::ZERO,
+        std::f64::consts::PI,
+        &port,
+        &stbd
+    ));
+}

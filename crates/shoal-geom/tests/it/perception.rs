@@ -1,0 +1,110 @@
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use shoal_geom::{
+    DVec2, HullMemory, Obstacle, PerceptionConfig, Pose, Sonar, SonarConfig, VehicleHull, World,
+    cluster_hulls,
+};
+
+fn sonar() -> Sonar {
+    Sonar::new(SonarConfig {
+        max_range: 60.0,
+        sectors: 32,
+        ..SonarConfig::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn two_separate_obstacles_give_two_hulls() {
+    let world = World::new(vec![
+        Obstacle::circle(DVec2::new(30.0, 12.0), 4.0).unwrap(),
+        Obstacle::circle(DVec2::new(30.0, -12.0), 4.0).unwrap(),
+    ]);
+    let scan = sonar().scan(
+        &world,
+        &[],
+        &Pose::default(),
+        &mut ChaCha8Rng::seed_from_u64(0),
+    );
+    let hulls = cluster_hulls(&scan, 3.0);
+    assert_eq!(hulls.len(), 2);
+    for h in &hulls {
+        // Each hull lies on its circle's visible face.
+        let c = if h.centroid().y > 0.0 {
+            DVec2::new(30.0, 12.0)
+        } else {
+            DVec2::new(30.0, -12.0)
+        };
+        for v in h.vertices() {
+            assert!((v.distance(c) - 4.0).abs() < 1e-6);
+        }
+    }
+    assert!(hulls[0].gap(&hulls[1]) > 15.0);
+}
+
+#[test]
+fn memory_keeps_an_obstacle_after_it_leaves_the_fan_then_forgets_it() {
+    let world = World::new(vec![Obstacle::circle(DVec2::new(20.0, 0.0), 3.0).unwrap()]);
+    let config = PerceptionConfig {
+        memory_s: 10.0,
+        ..PerceptionConfig::default()
+    };
+    let mut memory = HullMemory::new(config).unwrap();
+    let s = sonar();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    memory.update(0.0, &s.scan(&world, &[], &Pose::default(), &mut rng));
+    assert_eq!(memory.hulls().len(), 1);
+    // Seen again a little later from a slightly different place: still one obstacle, merged.
+    memory.update(
+        1.0,
+        &s.scan(
+            &world,
+            &[],
+            &Pose::new(DVec2::new(2.0, 3.0), -0.1),
+            &mut rng,
+        ),
+    );
+    assert_eq!(memory.hulls().len(), 1);
+    assert_eq!(memory.remembered()[0].first_seen_s, 0.0);
+    assert_eq!(memory.remembered()[0].last_seen_s, 1.0);
+    // Turned away (the obstacle is behind the fan): remembered while within the memory time ...
+    let away = Pose::new(DVec2::ZERO, std::f64::consts::PI);
+    memory.update(5.0, &s.scan(&world, &[], &away, &mut rng));
+    assert_eq!(memory.hulls().len(), 1);
+    // ... and forgotten after it.
+    memory.update(11.5, &s.scan(&world, &[], &away, &mut rng));
+    assert!(memory.hulls().is_empty());
+}
+
+#[test]
+fn a_body_that_moved_away_is_forgotten_when_seen_through() {
+    let s = sonar();
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let other = VehicleHull::at(&Pose::new(DVec2::new(15.0, 0.0), 1.57), 1.6, 0.2);
+    memory.update(
+        0.0,
+        &s.scan(&World::default(), &[other], &Pose::default(), &mut rng),
+    );
+    assert_eq!(memory.hulls().len(), 1);
+    // It left: the sonar now looks through where it was.
+    memory.update(
+        0.5,
+        &s.scan(&World::default(), &[], &Pose::default(), &mut rng),
+    );
+    assert!(memory.hulls().is_empty());
+}
+
+#[test]
+fn bad_perception_parameters_are_refused() {
+    let bad = PerceptionConfig {
+        link_distance: f64::NAN,
+        ..PerceptionConfig::default()
+    };
+    assert!(HullMemory::new(bad).is_err());
+    let bad = PerceptionConfig {
+        memory_s: -1.0,
+        ..PerceptionConfig::default()
+    };
+    assert!(HullMemory::new(bad).is_err());
+}

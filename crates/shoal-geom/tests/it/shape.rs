@@ -1,0 +1,112 @@
+use proptest::prelude::*;
+use shoal_geom::{DVec2, Obstacle, ObstacleShape, ShapeError};
+
+#[test]
+fn bad_shapes_are_refused_with_the_field() {
+    assert_eq!(
+        Obstacle::circle(DVec2::ZERO, -1.0).unwrap_err(),
+        ShapeError::NonPositive {
+            field: "radius",
+            value: -1.0
+        }
+    );
+    assert!(matches!(
+        Obstacle::circle(DVec2::new(f64::NAN, 0.0), 1.0),
+        Err(ShapeError::NonFinite {
+            field: "center.x",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Obstacle::rect(DVec2::ZERO, DVec2::new(1.0, 0.0), 0.0),
+        Err(ShapeError::NonPositive {
+            field: "half_extents.y",
+            ..
+        })
+    ));
+    assert_eq!(
+        Obstacle::polygon(&[DVec2::ZERO, DVec2::X]).unwrap_err(),
+        ShapeError::TooFewVertices { count: 2 }
+    );
+    assert_eq!(
+        Obstacle::polygon(&[DVec2::ZERO, DVec2::X, DVec2::new(2.0, 0.0)]).unwrap_err(),
+        ShapeError::ZeroArea
+    );
+    // A bow tie crosses itself.
+    let bow_tie = [
+        DVec2::ZERO,
+        DVec2::new(4.0, 2.0),
+        DVec2::new(4.0, 0.0),
+        DVec2::new(0.0, 3.0),
+    ];
+    assert!(matches!(
+        Obstacle::polygon(&bow_tie),
+        Err(ShapeError::SelfIntersecting { .. })
+    ));
+}
+
+#[test]
+fn clockwise_polygons_are_stored_counter_clockwise() {
+    let cw = [
+        DVec2::ZERO,
+        DVec2::new(0.0, 1.0),
+        DVec2::new(1.0, 1.0),
+        DVec2::new(1.0, 0.0),
+    ];
+    let o = Obstacle::polygon(&cw).unwrap();
+    let ObstacleShape::Polygon { vertices } = o.shape() else {
+        panic!("not a polygon")
+    };
+    let area2: f64 = (0..4)
+        .map(|i| vertices[i].perp_dot(vertices[(i + 1) % 4]))
+        .sum();
+    assert!(area2 > 0.0);
+}
+
+#[test]
+fn concave_polygon_inside_and_rays() {
+    // A "U": the notch between x = 1 and x = 2 is outside.
+    let u = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(3.0, 0.0),
+        DVec2::new(3.0, 3.0),
+        DVec2::new(2.0, 3.0),
+        DVec2::new(2.0, 1.0),
+        DVec2::new(1.0, 1.0),
+        DVec2::new(1.0, 3.0),
+        DVec2::new(0.0, 3.0),
+    ];
+    let o = Obstacle::polygon(&u).unwrap();
+    assert!(o.contains(DVec2::new(0.5, 2.0)));
+    assert!(!o.contains(DVec2::new(1.5, 2.0)));
+    assert!((o.distance_to_point(DVec2::new(1.5, 2.0)) - 0.5).abs() < 1e-12);
+    // Down into the notch from above: hits the notch floor at y = 1.
+    let r = o
+        .cast_ray(DVec2::new(1.5, 5.0), DVec2::new(0.0, -1.0), 10.0)
+        .unwrap();
+    assert!((r - 4.0).abs() < 1e-12);
+    // From inside: solid.
+    assert_eq!(o.cast_ray(DVec2::new(0.5, 0.5), DVec2::X, 10.0), Some(0.0));
+}
+
+proptest! {
+    #[test]
+    fn distance_is_zero_exactly_inside(o in crate::obstacle(10.0), x in -20.0..20.0f64, y in -20.0..20.0f64) {
+        let p = DVec2::new(x, y);
+        let d = o.distance_to_point(p);
+        prop_assert!(d >= 0.0);
+        if o.contains(p) { prop_assert_eq!(d, 0.0); } else { prop_assert!(d > 0.0); }
+    }
+
+    #[test]
+    fn bounding_circle_contains_the_outline(o in crate::obstacle(10.0)) {
+        let (c, r) = o.bounding_circle();
+        for v in o.outline(32) {
+            prop_assert!(v.distance(c) <= r + 1e-9);
+        }
+        let (lo, hi) = o.bounds();
+        for v in o.outline(32) {
+            prop_assert!(v.x >= lo.x - 1e-9 && v.y >= lo.y - 1e-9 && v.x <= hi.x + 1e-9 && v.y <= hi.y + 1e-9);
+        }
+    }
+}
