@@ -1,0 +1,3 @@
+//! Integration tests of shoal-planner.
+
+mod sector;

@@ -1,0 +1,293 @@
+use proptest::prelude::*;
+use shoal_geom::{angle_diff, deg, wrap_angle};
+use shoal_planner::{
+    LocalPlanner, PlanFailure, PlanRequest, PlannerError, SectorPlanner, SectorPlannerConfig,
+};
+
+fn planner(sectors: usize, alpha: f64, beta: f64, ds: f64) -> SectorPlanner {
+    SectorPlanner::new(SectorPlannerConfig {
+        sectors,
+        alpha,
+        beta,
+        risk_distance: ds,
+        ..SectorPlannerConfig::default()
+    })
+    .unwrap()
+}
+
+/// A scene: N, weights, Ds, heading, goal heading, ranges, safety distance.
+#[derive(Debug, Clone)]
+struct Scene {
+    sectors: usize,
+    alpha: f64,
+    beta: f64,
+    ds: f64,
+    heading: f64,
+    goal: f64,
+    ranges: Vec<f64>,
+    safety: f64,
+}
+
+fn scene() -> impl Strategy<Value = Scene> {
+    (
+        1usize..80,
+        0.0..5.0f64,
+        0.0..5.0f64,
+        1.0..60.0f64,
+        -4.0..4.0f64,
+        -4.0..4.0f64,
+        0.0..30.0f64,
+    )
+        .prop_flat_map(|(n, alpha, beta, ds, heading, goal, safety)| {
+            prop::collection::vec(prop_oneof![Just(60.0), 0.0..60.0f64], n).prop_map(
+                move |ranges| Scene {
+                    sectors: n,
+                    alpha,
+                    beta,
+                    ds,
+                    heading,
+                    goal,
+                    ranges,
+                    safety,
+                },
+            )
+        })
+}
+
+fn plan(
+    s: &Scene,
+) -> (
+    SectorPlanner,
+    Result<shoal_planner::HeadingChoice, PlanFailure>,
+) {
+    let mut p = planner(s.sectors, s.alpha, s.beta, s.ds);
+    let r = p.plan(&PlanRequest {
+        heading: s.heading,
+        goal_heading: s.goal,
+        sector_ranges: &s.ranges,
+        safety_distance: s.safety,
+    });
+    (p, r)
+}
+
+#[test]
+fn formulas_on_a_hand_computed_case() {
+    // N = 3 over 130 deg: headings +43.33, 0, -43.33 deg. Goal straight ahead, Ds = 20.
+    let mut p = planner(3, 1.0, 1.0, 20.0);
+    let ranges = [60.0, 10.0, 15.0];
+    let choice = p
+        .plan(&PlanRequest {
+            heading: 0.0,
+            goal_heading: 0.0,
+            sector_ranges: &ranges,
+            safety_distance: 5.0,
+        })
+        .unwrap();
+    let t = p.sector_terms();
+    let w = 130.0 / 3.0;
+    assert!((t[0].goal - (180.0 - w)).abs() < 1e-9);
+    assert!((t[1].goal - 180.0).abs() < 1e-9);
+    assert_eq!(t[0].dist, 0.0);
+    assert!((t[1].dist - 0.5).abs() < 1e-12);
+    assert!((t[2].dist - 0.25).abs() < 1e-12);
+    let goal_sum = 2.0 * (180.0 - w) + 180.0;
+    assert!((t[1].goal_norm - 180.0 / goal_sum).abs() < 1e-12);
+    assert!((t[1].dist_norm - 0.5 / 0.75).abs() < 1e-12);
+    for x in t {
+        assert!((x.score - (x.goal_norm - x.dist_norm)).abs() < 1e-15);
+    }
+    // Straight ahead is risky (10 m of 20), port is clear: port wins.
+    assert_eq!(choice.sector, Some(0));
+    assert!((choice.heading - deg(w)).abs() < 1e-12);
+}
+
+#[test]
+fn invalid_configurations_are_refused() {
+    let ok = SectorPlannerConfig::default();
+    assert!(matches!(
+        SectorPlanner::new(SectorPlannerConfig { sectors: 0, ..ok }),
+        Err(PlannerError::Layout(_))
+    ));
+    assert!(matches!(
+        SectorPlanner::new(SectorPlannerConfig {
+            opening: deg(400.0),
+            ..ok
+        }),
+        Err(PlannerError::Layout(_))
+    ));
+    assert_eq!(
+        SectorPlanner::new(SectorPlannerConfig {
+            alpha: f64::NAN,
+            ..ok
+        })
+        .map(|_| ())
+        .unwrap_err()
+        .to_string(),
+        "alpha must be a finite weight >= 0, got NaN"
+    );
+    assert!(matches!(
+        SectorPlanner::new(SectorPlannerConfig { beta: -1.0, ..ok }),
+        Err(PlannerError::Weight { field: "beta", .. })
+    ));
+    assert!(matches!(
+        SectorPlanner::new(SectorPlannerConfig {
+            risk_distance: -3.0,
+            ..ok
+        }),
+        Err(PlannerError::Distance {
+            field: "risk_distance",
+            ..
+        })
+    ));
+    assert!(matches!(
+        SectorPlanner::new(SectorPlannerConfig {
+            beta: f64::INFINITY,
+            ..ok
+        }),
+        Err(PlannerError::Weight { field: "beta", .. })
+    ));
+}
+
+#[test]
+fn bad_requests_are_named_failures() {
+    let mut p = planner(4, 1.0, 1.0, 20.0);
+    let r = p.plan(&PlanRequest {
+        heading: 0.0,
+        goal_heading: 0.0,
+        sector_ranges: &[1.0; 3],
+        safety_distance: 1.0,
+    });
+    assert_eq!(
+        r,
+        Err(PlanFailure::SectorCount {
+            expected: 4,
+            got: 3
+        })
+    );
+    let r = p.plan(&PlanRequest {
+        heading: 0.0,
+        goal_heading: f64::NAN,
+        sector_ranges: &[1.0; 4],
+        safety_distance: 1.0,
+    });
+    assert!(matches!(
+        r,
+        Err(PlanFailure::NonFinite {
+            field: "goal_heading",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn all_blocked_is_no_admissible_heading() {
+    let mut p = planner(8, 1.0, 1.0, 20.0);
+    let r = p.plan(&PlanRequest {
+        heading: 1.0,
+        goal_heading: -2.0,
+        sector_ranges: &[3.0; 8],
+        safety_distance: 5.0,
+    });
+    assert_eq!(
+        r,
+        Err(PlanFailure::NoAdmissibleHeading {
+            safety_distance: 5.0,
+            best_range: 3.0
+        })
+    );
+}
+
+proptest! {
+    #[test]
+    fn choice_is_a_sector_heading_inside_the_fan(s in scene()) {
+        let (p, r) = plan(&s);
+        for t in p.sector_terms() {
+            prop_assert!(t.score.is_finite() && t.goal_norm.is_finite() && t.dist_norm.is_finite());
+            prop_assert!((0.0..=180.0).contains(&t.goal) && (0.0..=1.0).contains(&t.dist));
+        }
+        if let Ok(c) = r {
+            let i = c.sector.unwrap();
+            prop_assert_eq!(c.heading, p.sector_terms()[i].heading);
+            prop_assert!(c.heading.is_finite());
+            let off = angle_diff(c.heading, s.heading).abs();
+            prop_assert!(off <= deg(65.0) + 1e-9, "{off}");
+        }
+    }
+
+    #[test]
+    fn clear_water_steers_nearest_the_goal(s in scene()) {
+        let clear = Scene { ranges: vec![s.ds.max(s.safety) + 1.0; s.sectors], ..s };
+        let (p, r) = plan(&clear);
+        let c = r.unwrap();
+        let deviation = |h: f64| angle_diff(clear.goal, h).abs();
+        let best = p.sector_terms().iter().map(|t| deviation(t.heading)).fold(f64::INFINITY, f64::min);
+        prop_assert!((deviation(c.heading) - best).abs() < 1e-9);
+    }
+
+    #[test]
+    fn never_inadmissible_while_one_is_admissible(s in scene()) {
+        let (p, r) = plan(&s);
+        let any_admissible = s.ranges.iter().any(|&d| d >= s.safety);
+        match r {
+            Ok(c) => {
+                prop_assert!(s.ranges[c.sector.unwrap()] >= s.safety);
+                // And it is the best admissible score.
+                let best = p.sector_terms().iter().filter(|t| t.admissible).map(|t| t.score).fold(f64::NEG_INFINITY, f64::max);
+                prop_assert_eq!(c.score, best);
+            }
+            Err(PlanFailure::NoAdmissibleHeading { .. }) => prop_assert!(!any_admissible),
+            Err(e) => prop_assert!(false, "unexpected {e}"),
+        }
+    }
+
+    /// Mirroring the scene about the heading mirrors the decision (when the best is unique).
+    #[test]
+    fn mirrored_scene_mirrors_the_decision(s in scene()) {
+        let mirrored = Scene {
+            goal: wrap_angle(2.0 * s.heading - s.goal),
+            ranges: s.ranges.iter().rev().copied().collect(),
+            ..s.clone()
+        };
+        let (p, r) = plan(&s);
+        let (_, rm) = plan(&mirrored);
+        match (r, rm) {
+            (Ok(a), Ok(b)) => {
+                prop_assert!((a.score - b.score).abs() < 1e-9);
+                let i = a.sector.unwrap();
+                let runner_up = p.sector_terms().iter().enumerate()
+                    .filter(|(j, t)| *j != i && t.admissible)
+                    .map(|(_, t)| t.score).fold(f64::NEG_INFINITY, f64::max);
+                if a.score - runner_up > 1e-9 {
+                    prop_assert_eq!(b.sector.unwrap(), s.sectors - 1 - i);
+                    prop_assert!(angle_diff(b.heading, s.heading) + angle_diff(a.heading, s.heading) < 1e-9);
+                }
+            }
+            (Err(_), Err(_)) => {}
+            other => prop_assert!(false, "mirror disagrees: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn nearer_obstacle_never_raises_its_sector_score(s in scene(), k in any::<prop::sample::Index>(), f in 0.0..1.0f64) {
+        let k = k.index(s.sectors);
+        let (p, _) = plan(&s);
+        let before = p.sector_terms()[k].score;
+        let mut closer = s.clone();
+        closer.ranges[k] *= f;
+        let (q, _) = plan(&closer);
+        prop_assert!(q.sector_terms()[k].score <= before + 1e-12);
+    }
+
+    #[test]
+    fn goal_behind_and_single_sector_are_fine(heading in -4.0..4.0f64, range in 0.0..60.0f64) {
+        let mut p = planner(1, 1.0, 1.0, 30.0);
+        let behind = wrap_angle(heading + std::f64::consts::PI);
+        let r = p.plan(&PlanRequest { heading, goal_heading: behind, sector_ranges: &[range], safety_distance: 10.0 });
+        match r {
+            Ok(c) => { prop_assert!(range >= 10.0); prop_assert!((angle_diff(c.heading, heading)).abs() < 1e-12); }
+            Err(PlanFailure::NoAdmissibleHeading { .. }) => prop_assert!(range < 10.0),
+            Err(e) => prop_assert!(false, "{e}"),
+        }
+        prop_assert!(p.sector_terms()[0].goal.abs() < 1e-9);
+    }
+}
