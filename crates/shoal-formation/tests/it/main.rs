@@ -1,0 +1,1 @@
+//! shoal-formation's integration tests: one binary, one module per concept.
