@@ -63,7 +63,9 @@ pub enum FormationError {
         y: f64,
     },
     /// The recovery tracker was fed a time earlier than the previous one.
-    #[error("t = {t} s is earlier than the previous tick's {previous} s: time must not go backwards")]
+    #[error(
+        "t = {t} s is earlier than the previous tick's {previous} s: time must not go backwards"
+    )]
     TimeWentBackwards {
         /// The rejected time, s.
         t: f64,
