@@ -16,7 +16,9 @@ pub mod world;
 pub use body::VehicleHull;
 pub use hull::{Hull, Tangents, passes_between, range_along};
 pub use math::{DVec2, Pose, angle_diff, deg, heading_of, heading_vector, wrap_angle};
-pub use perception::{HullMemory, PerceptionConfig, RememberedHull, cluster_hulls};
+pub use perception::{
+    HullMemory, PerceptionConfig, PerceptionError, RememberedHull, cluster_hulls,
+};
 pub use shape::{Obstacle, ObstacleShape, ShapeError};
 pub use sonar::{Scan, SectorLayout, Sonar, SonarConfig, SonarError, SonarHit, SonarNoise};
 pub use world::World;

@@ -20,6 +20,14 @@ pub fn wrap_angle(angle: f64) -> f64 {
     if angle > -PI && angle <= PI {
         return angle;
     }
+    // One turn off, the common case after adding two wrapped angles: no division needed.
+    if angle > PI && angle <= 3.0 * PI {
+        let wrapped = angle - TAU;
+        return if wrapped <= -PI { PI } else { wrapped };
+    }
+    if angle <= -PI && angle > -3.0 * PI {
+        return (angle + TAU).min(PI);
+    }
     let wrapped = angle.rem_euclid(TAU); // [0, 2pi)
     if wrapped > PI { wrapped - TAU } else { wrapped }
 }

@@ -3,13 +3,30 @@
 //! vehicle does not vanish when it leaves the fan.
 
 use crate::hull::Hull;
-use crate::sonar::{Scan, SonarError};
+use crate::sonar::Scan;
+
+/// A perception parameter out of its range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("perception.{field} must be {expected}, got {value}")]
+pub struct PerceptionError {
+    /// The offending field.
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// The admissible range, in words.
+    pub expected: &'static str,
+}
 
 /// Parameters of clustering and memory.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PerceptionConfig {
-    /// Two consecutive returns closer than this belong to one obstacle, m (typical 3).
+    /// Two consecutive returns closer than this always belong to one obstacle, m (typical 3).
     pub link_distance: f64,
+    /// The shallowest angle between a beam and a surface that still links neighbouring returns,
+    /// rad (typical 15 deg). Far away, neighbouring beams land far apart on one surface; the
+    /// adaptive breakpoint rule (Borges and Aldon, 2004) widens the link distance to
+    /// `r sin(dphi) / sin(lambda - dphi)` so a surface at least this steep stays one cluster.
+    pub min_incidence: f64,
     /// A hull not seen again for this long is forgotten, s (typical 30).
     pub memory_s: f64,
     /// A fresh hull this close to a remembered one is the same obstacle and is merged into it, m
@@ -21,6 +38,7 @@ impl Default for PerceptionConfig {
     fn default() -> Self {
         Self {
             link_distance: 3.0,
+            min_incidence: 15f64.to_radians(),
             memory_s: 30.0,
             merge_distance: 1.0,
         }
@@ -29,20 +47,25 @@ impl Default for PerceptionConfig {
 
 impl PerceptionConfig {
     /// Checks every field.
-    pub fn validate(self) -> Result<Self, SonarError> {
+    pub fn validate(self) -> Result<Self, PerceptionError> {
         for (field, value) in [
             ("link_distance", self.link_distance),
             ("merge_distance", self.merge_distance),
+            ("memory_s", self.memory_s),
         ] {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(SonarError::Distance { field, value });
+                return Err(PerceptionError {
+                    field,
+                    value,
+                    expected: "finite and >= 0",
+                });
             }
         }
-        if !(self.memory_s.is_finite() && self.memory_s >= 0.0) {
-            return Err(SonarError::Noise {
-                field: "memory_s",
-                value: self.memory_s,
-                expected: "a finite time >= 0 s",
+        if !(self.min_incidence > 0.0 && self.min_incidence < std::f64::consts::FRAC_PI_2) {
+            return Err(PerceptionError {
+                field: "min_incidence",
+                value: self.min_incidence,
+                expected: "an angle in (0, 90) degrees, in radians",
             });
         }
         Ok(self)
@@ -50,21 +73,36 @@ impl PerceptionConfig {
 }
 
 /// Splits the scan's returns, taken in beam order, into clusters wherever two consecutive returns
-/// are farther apart than `link_distance`, and returns each cluster's convex hull.
-pub fn cluster_hulls(scan: &Scan, link_distance: f64) -> Vec<Hull> {
+/// are farther apart than the link distance (widened with range by the adaptive breakpoint rule for
+/// returns of neighbouring beams, see [`PerceptionConfig::min_incidence`]), and returns each
+/// cluster's convex hull.
+pub fn cluster_hulls(scan: &Scan, config: &PerceptionConfig) -> Vec<Hull> {
+    let beam_width = match scan.layout() {
+        Some(layout) if !scan.beam_ranges.is_empty() => {
+            layout.opening() / scan.beam_ranges.len() as f64
+        }
+        _ => 0.0,
+    };
     let mut hulls = Vec::new();
     let mut cluster = Vec::new();
-    let mut previous = None;
+    let mut previous: Option<&crate::sonar::SonarHit> = None;
     for hit in &scan.hits {
-        let p = hit.point_in_world;
-        if let Some(q) = previous
-            && p.distance(q) > link_distance
-        {
-            hulls.extend(Hull::from_points(&cluster));
-            cluster.clear();
+        if let Some(q) = previous {
+            // Only neighbouring beams link adaptively: a beam between them that saw nothing has
+            // looked through the gap.
+            let dphi = beam_width;
+            let adaptive = if hit.beam == q.beam + 1 && dphi < config.min_incidence {
+                q.range * dphi.sin() / (config.min_incidence - dphi).sin()
+            } else {
+                0.0
+            };
+            if hit.point_in_world.distance(q.point_in_world) > config.link_distance.max(adaptive) {
+                hulls.extend(Hull::from_points(&cluster));
+                cluster.clear();
+            }
         }
-        cluster.push(p);
-        previous = Some(p);
+        cluster.push(hit.point_in_world);
+        previous = Some(hit);
     }
     hulls.extend(Hull::from_points(&cluster));
     hulls
@@ -91,7 +129,7 @@ pub struct HullMemory {
 
 impl HullMemory {
     /// An empty memory.
-    pub fn new(config: PerceptionConfig) -> Result<Self, SonarError> {
+    pub fn new(config: PerceptionConfig) -> Result<Self, PerceptionError> {
         Ok(Self {
             config: config.validate()?,
             remembered: Vec::new(),
@@ -116,7 +154,7 @@ impl HullMemory {
     /// 3. each fresh cluster hull is merged into the remembered hulls within the merge distance,
     ///    or remembered as a new obstacle.
     pub fn update(&mut self, now_s: f64, scan: &Scan) {
-        let fresh = cluster_hulls(scan, self.config.link_distance);
+        let fresh = cluster_hulls(scan, &self.config);
         let memory_s = self.config.memory_s;
         let tolerance = self.config.merge_distance.max(self.config.link_distance);
         self.remembered.retain(|r| {

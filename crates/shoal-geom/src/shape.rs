@@ -315,7 +315,9 @@ impl Obstacle {
     pub fn cast_ray(&self, origin: DVec2, dir: DVec2, max_range: f64) -> Option<f64> {
         let ray = Ray::new(origin, dir);
         match &self.collider {
-            Collider::Ball(s, iso) => s.cast_ray(iso, &ray, max_range, true),
+            Collider::Ball(s, iso) => {
+                s.cast_local_ray(&Ray::new(origin - iso.translation, dir), max_range, true)
+            }
             Collider::Cuboid(s, iso) => s.cast_ray(iso, &ray, max_range, true),
             Collider::Convex(s) => s.cast_local_ray(&ray, max_range, true),
             Collider::Concave(s) => {

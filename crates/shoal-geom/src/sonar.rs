@@ -173,6 +173,8 @@ pub struct Sonar {
     noise: SonarNoise,
     /// Beam bearings in the body frame, port to starboard.
     beam_bearings: Vec<f64>,
+    /// Their unit vectors in the body frame, so a scan rotates them instead of calling sin/cos.
+    beam_dirs_in_body: Vec<DVec2>,
     normal: Option<Normal<f64>>,
 }
 
@@ -213,9 +215,10 @@ impl Sonar {
         }
         let beams = config.sectors * config.beams_per_sector;
         let beam_width = layout.opening() / beams as f64;
-        let beam_bearings = (0..beams)
+        let beam_bearings: Vec<f64> = (0..beams)
             .map(|k| 0.5 * layout.opening() - beam_width * (k as f64 + 0.5))
             .collect();
+        let beam_dirs_in_body = beam_bearings.iter().map(|&b| heading_vector(b)).collect();
         let normal = if n.range_sigma > 0.0 {
             Normal::new(0.0, n.range_sigma).ok()
         } else {
@@ -227,6 +230,7 @@ impl Sonar {
             beams_per_sector: config.beams_per_sector,
             noise: n,
             beam_bearings,
+            beam_dirs_in_body,
             normal,
         })
     }
@@ -284,6 +288,13 @@ impl Sonar {
         out.beam_ranges.resize(beams, self.max_range);
         out.beam_hit.clear();
         out.beam_hit.resize(beams, false);
+        let world_from_body = heading_vector(pose.heading);
+        out.beam_dirs.clear();
+        out.beam_dirs.extend(
+            self.beam_dirs_in_body
+                .iter()
+                .map(|d| world_from_body.rotate(*d)),
+        );
 
         let origin = pose.position;
         world.for_each_near(origin, self.max_range, |_, obstacle| {
@@ -322,7 +333,7 @@ impl Sonar {
         let half_opening = 0.5 * self.layout.opening();
         let cast_range = |first: usize, last: usize, out: &mut Scan| {
             for k in first..=last {
-                let dir = heading_vector(heading + self.beam_bearings[k]);
+                let dir = out.beam_dirs[k];
                 if let Some(range) = cast(origin, dir, out.beam_ranges[k]) {
                     out.beam_ranges[k] = range.min(out.beam_ranges[k]);
                     out.beam_hit[k] = true;
@@ -391,6 +402,8 @@ pub struct Scan {
     pub hits: Vec<SonarHit>,
     layout: Option<SectorLayout>,
     beams_per_sector: usize,
+    /// Beam unit vectors in the world frame (scratch, rebuilt every scan).
+    beam_dirs: Vec<DVec2>,
 }
 
 /// One echo.
@@ -435,11 +448,9 @@ impl Scan {
         debug_assert_eq!(self.sector_ranges.len(), layout.count());
         self.hits.clear();
         let origin = self.pose.position;
-        let bw = layout.opening() / self.beam_ranges.len() as f64;
         for (k, (&range, &hit)) in self.beam_ranges.iter().zip(&self.beam_hit).enumerate() {
             if hit {
-                let bearing = 0.5 * layout.opening() - bw * (k as f64 + 0.5);
-                let point_in_world = origin + heading_vector(self.pose.heading + bearing) * range;
+                let point_in_world = origin + self.beam_dirs[k] * range;
                 self.hits.push(SonarHit {
                     beam: k,
                     range,

@@ -125,6 +125,7 @@ impl LocalPlanner for SectorPlanner {
             }
         }
         let ds = self.risk_distance;
+        let goal_in_body = angle_diff(request.goal_heading, request.heading);
         let (mut goal_sum, mut dist_sum) = (0.0, 0.0);
         for ((terms, &bearing), &range) in self
             .terms
@@ -139,7 +140,7 @@ impl LocalPlanner for SectorPlanner {
                 });
             }
             let heading = wrap_angle(request.heading + bearing);
-            let goal = 180.0 - angle_diff(request.goal_heading, heading).abs().to_degrees();
+            let goal = 180.0 - angle_diff(goal_in_body, bearing).abs().to_degrees();
             let dist = if range < ds {
                 (ds - range.max(0.0)) / ds
             } else {
@@ -156,28 +157,36 @@ impl LocalPlanner for SectorPlanner {
                 ..SectorTerms::default()
             };
         }
+        // A zero sum gives zero normalised terms (no sector is preferred by that term).
+        let goal_scale = if goal_sum > 0.0 {
+            self.alpha / goal_sum
+        } else {
+            0.0
+        };
+        let dist_scale = if dist_sum > 0.0 {
+            self.beta / dist_sum
+        } else {
+            0.0
+        };
+        let inv_goal_sum = if goal_sum > 0.0 {
+            goal_sum.recip()
+        } else {
+            0.0
+        };
+        let inv_dist_sum = if dist_sum > 0.0 {
+            dist_sum.recip()
+        } else {
+            0.0
+        };
         let mut best: Option<usize> = None;
         for i in 0..n {
             let t = &mut self.terms[i];
-            t.goal_norm = if goal_sum > 0.0 {
-                t.goal / goal_sum
-            } else {
-                0.0
-            };
-            t.dist_norm = if dist_sum > 0.0 {
-                t.dist / dist_sum
-            } else {
-                0.0
-            };
-            t.score = self.alpha * t.goal_norm - self.beta * t.dist_norm;
-            if !t.admissible {
-                continue;
+            t.goal_norm = t.goal * inv_goal_sum;
+            t.dist_norm = t.dist * inv_dist_sum;
+            t.score = t.goal * goal_scale - t.dist * dist_scale;
+            if t.admissible && best.is_none_or(|b| self.prefer(i, b)) {
+                best = Some(i);
             }
-            best = match best {
-                None => Some(i),
-                Some(b) if self.prefer(i, b) => Some(i),
-                keep => keep,
-            };
         }
         match best {
             Some(i) => {

@@ -26,7 +26,7 @@ fn two_separate_obstacles_give_two_hulls() {
         &Pose::default(),
         &mut ChaCha8Rng::seed_from_u64(0),
     );
-    let hulls = cluster_hulls(&scan, 3.0);
+    let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
     assert_eq!(hulls.len(), 2);
     for h in &hulls {
         // Each hull lies on its circle's visible face.
@@ -107,4 +107,41 @@ fn bad_perception_parameters_are_refused() {
         ..PerceptionConfig::default()
     };
     assert!(HullMemory::new(bad).is_err());
+}
+
+#[test]
+fn a_far_oblique_wall_stays_one_obstacle() {
+    // Coarse beams (39 over 130 deg, 3.3 deg apart) on a wall 50 m away at 30 deg to the beams:
+    // neighbouring returns are several metres apart, yet it is one obstacle.
+    let wall = Obstacle::rect(DVec2::new(50.0, -15.0), DVec2::new(2.0, 14.0), 0.5).unwrap();
+    let world = World::new(vec![wall]);
+    let s = Sonar::new(SonarConfig {
+        max_range: 80.0,
+        sectors: 13,
+        ..SonarConfig::default()
+    })
+    .unwrap();
+    let scan = s.scan(
+        &world,
+        &[],
+        &Pose::default(),
+        &mut ChaCha8Rng::seed_from_u64(0),
+    );
+    assert!(scan.hits.len() >= 4);
+    let spread = scan
+        .hits
+        .windows(2)
+        .map(|w| w[0].point_in_world.distance(w[1].point_in_world))
+        .fold(0.0, f64::max);
+    assert!(
+        spread > 3.0,
+        "the test needs returns farther apart than the fixed link distance: {spread}"
+    );
+    assert_eq!(cluster_hulls(&scan, &PerceptionConfig::default()).len(), 1);
+    // The fixed distance alone would split it.
+    let fixed = PerceptionConfig {
+        min_incidence: 1e-6,
+        ..PerceptionConfig::default()
+    };
+    assert!(cluster_hulls(&scan, &fixed).len() > 1);
 }

@@ -1,0 +1,47 @@
+//! The vehicle layer's hot paths: one RK4 step of the 3-DOF REMUS 100 model, one step of the
+//! kinematic model, one autopilot update.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use shoal_geom::{DVec2, Pose};
+use shoal_vehicle::{
+    ActuatorCommand, Autopilot, AutopilotGains, Fossen3Dof, Fossen3DofParams, Kinematic, TimeStep,
+    Vehicle, VehicleState,
+};
+
+fn vehicle(c: &mut Criterion) {
+    let params = Fossen3DofParams::remus100();
+    // dt equal to the preset's largest sub-step: exactly one RK4 step per call.
+    let dt = TimeStep::new(params.max_substep).expect("valid step");
+    let cmd = ActuatorCommand::new(0.6, 10f64.to_radians());
+    let current = DVec2::new(0.1, 0.2);
+    let start = VehicleState::cruising(Pose::default(), 1.5);
+
+    let mut auv = Fossen3Dof::new(params, start).expect("valid preset");
+    c.bench_function("vehicle/fossen3dof_rk4_step", |b| {
+        b.iter(|| {
+            auv.step(black_box(&cmd), black_box(current), dt);
+            black_box(auv.state().nu.u)
+        })
+    });
+
+    let mut kinematic = Kinematic::remus100_like(start).expect("valid preset");
+    c.bench_function("vehicle/kinematic_step", |b| {
+        b.iter(|| {
+            kinematic.step(black_box(&cmd), black_box(current), dt);
+            black_box(kinematic.state().nu.u)
+        })
+    });
+
+    let mut autopilot = Autopilot::new(AutopilotGains::remus100()).expect("valid gains");
+    let state = VehicleState::cruising(Pose::new(DVec2::ZERO, 0.3), 1.4);
+    c.bench_function("vehicle/autopilot_update", |b| {
+        b.iter(|| {
+            black_box(autopilot.update(black_box(1.5), black_box(1.2), black_box(&state), dt))
+        })
+    });
+}
+
+criterion_group!(benches, vehicle);
+criterion_main!(benches);
