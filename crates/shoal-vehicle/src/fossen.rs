@@ -14,9 +14,6 @@ use crate::state::sanitize_current;
 use crate::state::{ActuatorCommand, ActuatorState, BodyVelocity, Hull, TimeStep, VehicleState};
 use crate::vehicle::{Vehicle, substeps};
 
-/// Number of strips in the cross-flow drag integral over the hull length (midpoint rule).
-const CROSSFLOW_STRIPS: usize = 20;
-
 /// Parameters of the 3-DOF model. A plain struct: build one by hand or start from
 /// [`Fossen3DofParams::remus100`] and change fields; [`Fossen3DofParams::validate`] (called by
 /// [`Fossen3Dof::new`]) rejects non-physical values.
@@ -326,22 +323,34 @@ impl Fossen3Dof {
         };
     }
 
-    /// Cross-flow drag (sway force N, yaw moment N m) by strip theory over the hull length.
+    /// Cross-flow drag (sway force N, yaw moment N m): the strip-theory integrals
+    /// `Y = -k int w|w| dx`, `N = -k int x w|w| dx` over the hull, `w = v_r + x r`,
+    /// `k = rho D C_d,2D / 2`, evaluated in closed form (exact, no strips).
     #[inline]
     fn crossflow(&self, v_r: f64, r: f64) -> (f64, f64) {
         let p = &self.params;
-        let dx = p.length / CROSSFLOW_STRIPS as f64;
-        let k = 0.5 * p.rho * p.diameter * p.crossflow_drag_coefficient * dx;
-        let mut y = 0.0;
-        let mut n = 0.0;
-        for i in 0..CROSSFLOW_STRIPS {
-            let x = -0.5 * p.length + (i as f64 + 0.5) * dx;
-            let w = v_r + x * r;
-            let f = w.abs() * w;
-            y -= f;
-            n -= x * f;
-        }
-        (k * y, k * n)
+        let a = 0.5 * p.length;
+        let k = 0.5 * p.rho * p.diameter * p.crossflow_drag_coefficient;
+        let (y_int, n_int) = if v_r.abs() >= (r * a).abs() {
+            // w keeps the sign of v_r along the hull: w|w| = sign * w^2, a polynomial.
+            let sign = v_r.signum();
+            let a3 = 2.0 * a * a * a / 3.0;
+            (
+                sign * (2.0 * a * v_r * v_r + r * r * a3),
+                sign * 2.0 * v_r * r * a3,
+            )
+        } else {
+            // w changes sign on the hull, so |r| a > |v_r| and dividing by r is well conditioned:
+            // int w|w| dx = [w^2|w|/3] / r,  int x w|w| dx = [w^3|w|/4 - v_r w^2|w|/3] / r^2.
+            let f = |w: f64| w * w * w.abs() / 3.0;
+            let g = |w: f64| w * w * w * w.abs() / 4.0;
+            let (w1, w2) = (v_r - r * a, v_r + r * a);
+            (
+                (f(w2) - f(w1)) / r,
+                (g(w2) - g(w1) - v_r * (f(w2) - f(w1))) / (r * r),
+            )
+        };
+        (-k * y_int, -k * n_int)
     }
 
     /// Time derivative of the full state under a saturated command and a world current.
@@ -462,6 +471,36 @@ mod tests {
         assert!(
             (k1 - 0.027).abs() < 1e-3 && (k2 - 0.949).abs() < 2e-3 && (kp - 0.851).abs() < 2e-3
         );
+    }
+
+    #[test]
+    fn closed_form_crossflow_matches_fine_strips() {
+        let auv = Fossen3Dof::remus100(VehicleState::default()).unwrap();
+        let p = auv.params;
+        let strips = 20_000;
+        let dx = p.length / strips as f64;
+        let k = 0.5 * p.rho * p.diameter * p.crossflow_drag_coefficient * dx;
+        for (v, r) in [
+            (0.3, 0.1),
+            (-0.2, 0.4),
+            (0.0, -0.5),
+            (0.05, 0.0),
+            (0.1, -0.125),
+            (0.0, 0.0),
+        ] {
+            let (mut y, mut n) = (0.0, 0.0);
+            for i in 0..strips {
+                let x = -0.5 * p.length + (i as f64 + 0.5) * dx;
+                let w = v + x * r;
+                y -= k * w * w.abs();
+                n -= k * x * w * w.abs();
+            }
+            let (yc, nc) = auv.crossflow(v, r);
+            assert!(
+                (yc - y).abs() < 1e-6 && (nc - n).abs() < 1e-6,
+                "({v}, {r}): {yc} {nc} vs {y} {n}"
+            );
+        }
     }
 
     #[test]
