@@ -94,7 +94,9 @@ proptest! {
     ) {
         let s = formation.lateral_compression(d_min).unwrap();
         prop_assert!((0.0..=1.0).contains(&s));
-        prop_assume!(s < 1.0);
+        if s >= 1.0 {
+            return Ok(()); // capped: the shape is already tighter than d_min somewhere
+        }
         let shape: Vec<_> = formation
             .shape_in_body()
             .into_iter()
