@@ -28,7 +28,7 @@ pub struct KinematicParams {
     pub speed_time_constant: f64,
     /// Largest surge acceleration, m/s^2. Typical: 0.5.
     pub max_acceleration: f64,
-    /// Yaw rate per unit surge speed per radian of rudder, 1/(m rad). Typical: 0.19 (a 41 m
+    /// Yaw rate per unit surge speed per radian of rudder, 1/(m rad). Typical: 0.19 (a 40 m
     /// circle at 15 deg).
     pub yaw_rate_gain: f64,
     /// Time constant of the yaw-rate lag, s. Typical: 1.
@@ -113,6 +113,17 @@ impl Kinematic {
     /// The parameters.
     pub fn params(&self) -> &KinematicParams {
         &self.params
+    }
+
+    /// Replaces the state (must be finite); `state.nu.u` becomes the speed through water, `v` is
+    /// ignored. The actuators keep their positions.
+    pub fn set_state(&mut self, state: VehicleState) -> Result<(), ParamError> {
+        state.validate()?;
+        self.speed_through_water = state.nu.u;
+        self.state = state;
+        self.state.nu.v = 0.0;
+        self.state.pose.heading = wrap_angle(state.pose.heading);
+        Ok(())
     }
 
     /// Sets the actual actuator positions (saturated).

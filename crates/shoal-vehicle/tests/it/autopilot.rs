@@ -162,3 +162,82 @@ fn heading_is_held_in_a_cross_current_while_the_course_drifts() {
         );
     }
 }
+
+mod pid {
+    use shoal_geom::{DVec2, Pose};
+    use shoal_vehicle::{Autopilot, AutopilotGains, Pid, PidGains, TimeStep, VehicleState};
+
+    fn gains() -> PidGains {
+        PidGains {
+            kp: 1.0,
+            ki: 0.5,
+            kd: 2.0,
+            output_min: -1.0,
+            output_max: 1.0,
+        }
+    }
+
+    #[test]
+    fn integrator_does_not_wind_up_while_saturated() {
+        let dt = TimeStep::new(0.1).unwrap();
+        let mut pid = Pid::new(gains()).unwrap();
+        // A large error for a long time: saturated high, the integral stays put.
+        for _ in 0..1000 {
+            assert_eq!(pid.update(10.0, 0.0, 0.0, dt), 1.0);
+        }
+        assert!(
+            pid.integral() < 1e-12,
+            "integral wound up to {}",
+            pid.integral()
+        );
+        // The error reverses: the output leaves saturation at once (no wound-up integral to
+        // unwind).
+        let out = pid.update(-0.5, 0.0, 0.0, dt);
+        assert!(out < 0.0, "output {out}");
+    }
+
+    #[test]
+    fn derivative_acts_on_the_measurement_not_the_error() {
+        let dt = TimeStep::new(0.1).unwrap();
+        let g = PidGains { ki: 0.0, ..gains() };
+        let mut pid = Pid::new(g).unwrap();
+        // A setpoint step (error jumps 0 -> 0.3) with a still measurement: no derivative kick.
+        assert_eq!(pid.update(0.0, 0.0, 0.0, dt), 0.0);
+        assert!((pid.update(0.3, 0.0, 0.0, dt) - 0.3).abs() < 1e-12);
+        // A moving measurement is damped.
+        assert!((pid.update(0.3, 0.1, 0.0, dt) - (0.3 - 0.2)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn output_is_saturated_and_nan_inputs_are_neutral() {
+        let dt = TimeStep::new(0.1).unwrap();
+        let mut pid = Pid::new(gains()).unwrap();
+        assert_eq!(pid.update(-1e9, 0.0, 0.0, dt), -1.0);
+        pid.reset();
+        assert_eq!(pid.update(f64::NAN, f64::INFINITY, f64::NAN, dt), 0.0);
+    }
+
+    #[test]
+    fn heading_error_takes_the_short_way_round() {
+        let dt = TimeStep::new(0.1).unwrap();
+        let mut ap = Autopilot::new(AutopilotGains::remus100()).unwrap();
+        // Heading -179 deg, setpoint +179 deg: 2 deg clockwise, not 358 deg counter-clockwise.
+        let state = VehicleState::cruising(Pose::new(DVec2::ZERO, (-179f64).to_radians()), 1.5);
+        let cmd = ap.update(1.5, 179f64.to_radians(), &state, dt);
+        assert!(
+            cmd.rudder < 0.0 && cmd.rudder > -5f64.to_radians(),
+            "rudder {}",
+            cmd.rudder
+        );
+    }
+
+    #[test]
+    fn non_finite_setpoints_stop_and_hold_heading() {
+        let dt = TimeStep::new(0.1).unwrap();
+        let mut ap = Autopilot::new(AutopilotGains::remus100()).unwrap();
+        let state = VehicleState::cruising(Pose::new(DVec2::ZERO, 0.7), 1.5);
+        let cmd = ap.update(f64::NAN, f64::INFINITY, &state, dt);
+        assert_eq!(cmd.throttle, 0.0);
+        assert_eq!(cmd.rudder, 0.0);
+    }
+}
