@@ -2,8 +2,10 @@
 //! and the paper's sector evaluation ([`SectorPlanner`], paper §1). It depends on shoal-geom only;
 //! it never sees the true world, only the sector ranges a scan measured.
 
+mod corridor;
 mod sector;
 
+pub use corridor::{corridor_range, corridor_ranges};
 pub use sector::{SectorPlanner, SectorPlannerConfig, SectorTerms};
 
 use shoal_geom::SonarError;

@@ -1,0 +1,177 @@
+//! The behaviour parameters (the paper's Table 3 and the thresholds its text names), with units,
+//! typical values and validation.
+
+use shoal_formation::FormationError;
+use shoal_planner::{PlannerError, SectorPlannerConfig};
+
+/// Why a behaviour configuration was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BehaviorError {
+    /// A parameter is out of its range.
+    #[error("{field} must be {expected}, got {value}")]
+    Parameter {
+        /// The offending field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The admissible range, in words.
+        expected: &'static str,
+    },
+    /// The planner configuration is invalid.
+    #[error("planner: {0}")]
+    Planner(#[from] PlannerError),
+    /// A formation is invalid or does not fit the group.
+    #[error("formation: {0}")]
+    Formation(#[from] FormationError),
+    /// The follower's slot does not exist in a formation.
+    #[error("follower slot {slot} does not exist in the {formation} formation ({slots} slots)")]
+    Slot {
+        /// The slot index asked for.
+        slot: usize,
+        /// The formation's name.
+        formation: &'static str,
+        /// How many slots it has.
+        slots: usize,
+    },
+}
+
+/// Every tunable number of the leader and follower behaviours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BehaviorParams {
+    /// The sector planner (alpha, beta, Ds, opening, N).
+    pub planner: SectorPlannerConfig,
+    /// V_l: the leader's constant speed, m/s (1.5 in the paper).
+    pub leader_speed: f64,
+    /// Slowest a follower is commanded while underway, m/s (typical 0.5; never reverse).
+    pub min_speed: f64,
+    /// Fastest a follower is commanded, m/s (typical 2.5, the REMUS 100's top speed).
+    pub max_speed: f64,
+    /// epsilon: speed gain on the distance to the target, 1/s (typical 0.05).
+    pub speed_gain: f64,
+    /// The leader avoids when the range along its goal heading is below this, m (typical 30).
+    pub leader_avoid_range: f64,
+    /// A follower avoids when the range along its target (or current) heading is below this, m
+    /// (typical 20).
+    pub follower_avoid_range: f64,
+    /// D_min: the follower-to-obstacle safety distance, m (typical 10). Also the half-width of
+    /// every vehicle's clearance corridor.
+    pub obstacle_safety: f64,
+    /// d_min: the minimum distance between vehicles, m (typical 10).
+    pub vehicle_spacing: f64,
+    /// The leader's safety distance in the inline formation, m (10 in the paper).
+    pub inline_safety: f64,
+    /// T_recover: the fan must be clear this long before the leader restores the original
+    /// formation, s (40 in the paper).
+    pub recover_after_s: f64,
+    /// Followers aim this far ahead of their virtual target along the leader's heading, so they
+    /// converge onto the slot instead of circling it, m (typical 10).
+    pub lookahead: f64,
+    /// A new formation counts as established for a follower within this distance of its slot, m
+    /// (typical 5).
+    pub established_tolerance: f64,
+    /// The goal (or the slot at the goal) is reached within this distance, m (typical 5).
+    pub arrival_radius: f64,
+    /// Following: a trajectory point is passed within this distance, m (typical 4).
+    pub waypoint_radius: f64,
+}
+
+impl Default for BehaviorParams {
+    fn default() -> Self {
+        Self {
+            planner: SectorPlannerConfig {
+                opening: 130f64.to_radians(),
+                sectors: 64,
+                alpha: 1.0,
+                beta: 1.0,
+                risk_distance: 30.0,
+            },
+            leader_speed: 1.5,
+            min_speed: 0.5,
+            max_speed: 2.5,
+            speed_gain: 0.05,
+            leader_avoid_range: 30.0,
+            follower_avoid_range: 20.0,
+            obstacle_safety: 10.0,
+            vehicle_spacing: 10.0,
+            inline_safety: 10.0,
+            recover_after_s: 40.0,
+            lookahead: 10.0,
+            established_tolerance: 5.0,
+            arrival_radius: 5.0,
+            waypoint_radius: 4.0,
+        }
+    }
+}
+
+impl BehaviorParams {
+    /// The leader's safety distance in the original formation: D_min + 2 d_min (the paper's
+    /// "D_min = d_min + 2 d_min", read as in DESIGN.md §3.3), so the followers beside it fit.
+    pub fn leader_safety(&self) -> f64 {
+        self.obstacle_safety + 2.0 * self.vehicle_spacing
+    }
+
+    /// Checks every field.
+    pub fn validate(self) -> Result<Self, BehaviorError> {
+        shoal_planner::SectorPlanner::new(self.planner)?;
+        let positive = [
+            ("leader_speed", self.leader_speed),
+            ("max_speed", self.max_speed),
+            ("leader_avoid_range", self.leader_avoid_range),
+            ("follower_avoid_range", self.follower_avoid_range),
+            ("obstacle_safety", self.obstacle_safety),
+            ("vehicle_spacing", self.vehicle_spacing),
+            ("inline_safety", self.inline_safety),
+            ("established_tolerance", self.established_tolerance),
+            ("arrival_radius", self.arrival_radius),
+            ("waypoint_radius", self.waypoint_radius),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(BehaviorError::Parameter {
+                    field,
+                    value,
+                    expected: "finite and > 0",
+                });
+            }
+        }
+        let non_negative = [
+            ("min_speed", self.min_speed),
+            ("speed_gain", self.speed_gain),
+            ("recover_after_s", self.recover_after_s),
+            ("lookahead", self.lookahead),
+        ];
+        for (field, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(BehaviorError::Parameter {
+                    field,
+                    value,
+                    expected: "finite and >= 0",
+                });
+            }
+        }
+        if self.min_speed > self.max_speed {
+            return Err(BehaviorError::Parameter {
+                field: "min_speed",
+                value: self.min_speed,
+                expected: "no more than max_speed",
+            });
+        }
+        if self.leader_speed > self.max_speed {
+            return Err(BehaviorError::Parameter {
+                field: "leader_speed",
+                value: self.leader_speed,
+                expected: "no more than max_speed (followers must be able to catch up)",
+            });
+        }
+        Ok(self)
+    }
+
+    /// Clamps a follower speed to [min_speed, max_speed].
+    pub(crate) fn clamp_speed(&self, speed: f64) -> f64 {
+        if speed.is_finite() {
+            speed.clamp(self.min_speed, self.max_speed)
+        } else {
+            self.min_speed
+        }
+    }
+}

@@ -1,0 +1,380 @@
+//! A follower (paper §2.4): virtual target from the leader's broadcast; move-to-goal, avoid
+//! (toward the circle-intersection target), keep, follow (the leader's trajectory in an
+//! established inline formation); the selection steps a)–d); the formation-change mode; and
+//! keeping apart from the other vehicles.
+
+use std::collections::VecDeque;
+
+use shoal_formation::{FormationKind, avoidance_target, virtual_target};
+use shoal_geom::{DVec2, Pose, heading_of, heading_vector};
+use shoal_planner::{LocalPlanner, PlanRequest, SectorPlanner, SectorTerms};
+
+use crate::config::{BehaviorError, BehaviorParams};
+use crate::leader::most_open;
+use crate::message::{
+    LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
+};
+use crate::separation::keep_apart;
+use crate::view::ObstacleView;
+use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
+
+/// The most leader trajectory points a follower keeps.
+const MAX_TRAJECTORY_POINTS: usize = 4096;
+/// Leader positions closer than this to the previous kept point are not kept, m.
+const TRAJECTORY_SPACING: f64 = 1.0;
+
+/// Who a follower is and whom it follows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FollowerSetup {
+    /// The follower's id.
+    pub id: VehicleId,
+    /// The leader's id.
+    pub leader: VehicleId,
+    /// Index of its slot in the formations' slot lists (follower k uses slot k - 1).
+    pub slot: usize,
+}
+
+/// A follower's pilot.
+#[derive(Debug, Clone)]
+pub struct FollowerPilot {
+    setup: FollowerSetup,
+    params: BehaviorParams,
+    planner: SectorPlanner,
+    view: ObstacleView,
+    roster: Roster,
+    others: Vec<DVec2>,
+    leader: Option<(f64, LeaderBroadcast)>,
+    seen_seq: Option<u32>,
+    reforming: bool,
+    established: bool,
+    arrived: bool,
+    trajectory: VecDeque<DVec2>,
+}
+
+impl FollowerPilot {
+    /// A follower with validated parameters.
+    pub fn new(setup: FollowerSetup, params: BehaviorParams) -> Result<Self, BehaviorError> {
+        let params = params.validate()?;
+        Ok(Self {
+            setup,
+            planner: SectorPlanner::new(params.planner)?,
+            params,
+            view: ObstacleView::default(),
+            roster: Roster::default(),
+            others: Vec::new(),
+            leader: None,
+            seen_seq: None,
+            reforming: false,
+            established: false,
+            arrived: false,
+            trajectory: VecDeque::new(),
+        })
+    }
+
+    /// Whether the commanded formation is established (this follower is at its slot).
+    pub fn established(&self) -> bool {
+        self.established
+    }
+
+    /// The leader's trajectory points this follower holds.
+    pub fn trajectory(&self) -> impl Iterator<Item = &DVec2> {
+        self.trajectory.iter()
+    }
+
+    fn absorb(&mut self, message: &Message) {
+        match &message.body {
+            MessageBody::Leader(broadcast) if message.from == self.setup.leader => {
+                if self
+                    .leader
+                    .as_ref()
+                    .is_some_and(|(t, _)| *t > message.sent_at_s)
+                {
+                    return;
+                }
+                if self
+                    .seen_seq
+                    .is_some_and(|seq| seq != broadcast.formation_seq)
+                {
+                    self.reforming = true;
+                    self.established = false;
+                }
+                self.seen_seq = Some(broadcast.formation_seq);
+                let p = broadcast.pose.position;
+                if self
+                    .trajectory
+                    .back()
+                    .is_none_or(|last| last.distance(p) >= TRAJECTORY_SPACING)
+                {
+                    if self.trajectory.len() == MAX_TRAJECTORY_POINTS {
+                        self.trajectory.pop_front();
+                    }
+                    self.trajectory.push_back(p);
+                }
+                self.leader = Some((message.sent_at_s, broadcast.clone()));
+            }
+            MessageBody::Leader(_) => {}
+            MessageBody::Member(state) => {
+                self.roster.absorb(message.from, message.sent_at_s, *state)
+            }
+        }
+    }
+
+    /// Following (§2.4-4): drop the trajectory points already passed, aim at the point one
+    /// look-ahead down the path, and set the speed by the path distance to the leader.
+    fn follow(
+        &mut self,
+        pose: &Pose,
+        leader: &Pose,
+        slot_distance: f64,
+        base_speed: f64,
+    ) -> Option<Command> {
+        let nearest = self
+            .trajectory
+            .iter()
+            .enumerate()
+            .min_by(|a, b| {
+                a.1.distance_squared(pose.position)
+                    .total_cmp(&b.1.distance_squared(pose.position))
+            })?
+            .0;
+        self.trajectory.drain(..nearest);
+        while self.trajectory.len() > 1
+            && self.trajectory[0].distance(pose.position) < self.params.waypoint_radius
+        {
+            self.trajectory.pop_front();
+        }
+        let mut aim = *self.trajectory.back()?;
+        let mut travelled = self.trajectory[0].distance(pose.position);
+        let mut aim_found = false;
+        for (a, b) in self.trajectory.iter().zip(self.trajectory.iter().skip(1)) {
+            if !aim_found && travelled >= self.params.lookahead {
+                aim = *a;
+                aim_found = true;
+            }
+            travelled += a.distance(*b);
+        }
+        if !aim_found && travelled >= self.params.lookahead {
+            aim = *self.trajectory.back()?;
+        } else if !aim_found {
+            aim = leader.position;
+        }
+        let path_to_leader = travelled + self.trajectory.back()?.distance(leader.position);
+        let speed = self
+            .params
+            .clamp_speed(base_speed + self.params.speed_gain * (path_to_leader - slot_distance));
+        Some(Command {
+            speed,
+            heading: heading_of(aim - pose.position),
+        })
+    }
+}
+
+impl Pilot for FollowerPilot {
+    fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
+        let now = observation.time_s;
+        let pose = observation.pose;
+        for message in observation.inbox {
+            self.absorb(message);
+        }
+        outbox.push(Message {
+            from: self.setup.id,
+            sent_at_s: now,
+            body: MessageBody::Member(MemberState {
+                pose,
+                speed: observation.speed,
+            }),
+        });
+        let waiting = Decision {
+            command: Command {
+                speed: self.params.min_speed,
+                heading: pose.heading,
+            },
+            behavior: BehaviorKind::Keep,
+            status: PilotStatus::Waiting,
+            formation: None,
+        };
+        let Some((sent_at, broadcast)) = self.leader.clone() else {
+            return waiting;
+        };
+        let formation = broadcast.formation.clone();
+        let Some(slot) = formation.slots().get(self.setup.slot).copied() else {
+            return waiting;
+        };
+        let leader_speed = if broadcast.arrived {
+            0.0
+        } else {
+            broadcast.speed
+        };
+        let leader = extrapolate(&broadcast.pose, leader_speed, now - sent_at);
+        let target = virtual_target(&leader, &slot).position;
+        let to_target = target - pose.position;
+        let rho = to_target.length();
+
+        self.others.clear();
+        self.others.push(leader.position);
+        self.roster.positions(now, self.setup.id, &mut self.others);
+        let max_range = observation.scan.max_range.max(1.0);
+        let half_width = self.params.obstacle_safety;
+        self.view.update(
+            observation.scan,
+            observation.hulls,
+            &self.others,
+            max_range + half_width,
+        );
+
+        let kind = Some(formation.kind());
+        if broadcast.arrived && rho <= self.params.arrival_radius {
+            self.arrived = true;
+        }
+        if self.arrived {
+            return Decision {
+                command: Command {
+                    speed: 0.0,
+                    heading: pose.heading,
+                },
+                behavior: BehaviorKind::Hold,
+                status: PilotStatus::Arrived,
+                formation: kind,
+            };
+        }
+        if rho <= self.params.established_tolerance {
+            self.established = true;
+            self.reforming = false;
+        }
+
+        let leader_dir = heading_vector(leader.heading);
+        let aim = target + leader_dir * self.params.lookahead;
+        let target_heading = heading_of(aim - pose.position);
+        // Signed along-track error: positive when the slot is ahead of the follower.
+        let along = to_target.dot(leader_dir);
+        let track_speed = self
+            .params
+            .clamp_speed(leader_speed + self.params.speed_gain * along);
+        let ahead = to_target.dot(heading_vector(pose.heading)) > 0.0;
+        let range = |view: &ObstacleView, heading: f64| {
+            view.range_along(pose.position, heading, half_width, max_range)
+        };
+
+        let mut status = PilotStatus::Underway;
+        let mut avoid_toward = None;
+        let (mut command, behavior) =
+            if formation.kind() == FormationKind::Inline && self.established {
+                match self.follow(&pose, &leader, slot.distance, leader_speed) {
+                    Some(command) => (command, BehaviorKind::Follow),
+                    None => (
+                        Command {
+                            speed: track_speed,
+                            heading: target_heading,
+                        },
+                        BehaviorKind::MoveToGoal,
+                    ),
+                }
+            } else if self.reforming && range(&self.view, heading_of(to_target)) >= rho {
+                (
+                    Command {
+                        speed: track_speed,
+                        heading: target_heading,
+                    },
+                    BehaviorKind::Reform,
+                )
+            } else if ahead {
+                if range(&self.view, target_heading)
+                    < self
+                        .params
+                        .follower_avoid_range
+                        .min(rho + self.params.lookahead)
+                {
+                    avoid_toward = Some(target_heading);
+                    (
+                        Command {
+                            speed: track_speed,
+                            heading: target_heading,
+                        },
+                        BehaviorKind::AvoidObstacle,
+                    )
+                } else {
+                    (
+                        Command {
+                            speed: track_speed,
+                            heading: target_heading,
+                        },
+                        BehaviorKind::MoveToGoal,
+                    )
+                }
+            } else if range(&self.view, pose.heading) < self.params.follower_avoid_range {
+                avoid_toward = Some(pose.heading);
+                (
+                    Command {
+                        speed: track_speed,
+                        heading: pose.heading,
+                    },
+                    BehaviorKind::AvoidObstacle,
+                )
+            } else {
+                let cos = (heading_of(to_target) - pose.heading).cos();
+                (
+                    Command {
+                        speed: self.params.clamp_speed(cos * rho),
+                        heading: pose.heading,
+                    },
+                    BehaviorKind::Keep,
+                )
+            };
+
+        if let Some(goal_heading) = avoid_toward {
+            let layout = self.planner.layout();
+            let ranges = self
+                .view
+                .sector_ranges(&layout, &pose, half_width, max_range);
+            let request = PlanRequest {
+                heading: pose.heading,
+                goal_heading,
+                sector_ranges: ranges,
+                safety_distance: self.params.obstacle_safety,
+            };
+            match self.planner.plan(&request) {
+                Ok(choice) => {
+                    command.heading = choice.heading;
+                    // The target on the leader's circle sets how far there is to go along the
+                    // decision heading, hence the speed.
+                    if let Ok(t) = avoidance_target(
+                        leader.position,
+                        pose.position,
+                        choice.heading,
+                        slot.distance,
+                    ) && t.along > 0.0
+                    {
+                        command.heading = heading_of(t.point - pose.position);
+                        command.speed = self
+                            .params
+                            .clamp_speed(leader_speed + self.params.speed_gain * t.along);
+                    }
+                }
+                Err(_) => {
+                    command = Command {
+                        speed: self.params.min_speed,
+                        heading: most_open(self.planner.sector_terms(), pose.heading),
+                    };
+                    status = PilotStatus::NoAdmissibleHeading;
+                }
+            }
+        }
+        command = keep_apart(
+            pose.position,
+            command,
+            &self.others,
+            self.params.vehicle_spacing,
+            self.params.max_speed,
+        );
+        Decision {
+            command,
+            behavior,
+            status,
+            formation: kind,
+        }
+    }
+
+    fn sector_terms(&self) -> &[SectorTerms] {
+        self.planner.sector_terms()
+    }
+}

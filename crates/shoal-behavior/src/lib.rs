@@ -1,0 +1,141 @@
+//! shoal-behavior: the paper's leader and follower behaviours (§2.3, §2.4) — behaviour selection,
+//! formation selection, the messages they exchange — behind the [`Pilot`] seam that every
+//! algorithm (and every baseline) implements. It depends on shoal-planner, shoal-formation and
+//! shoal-geom only, and never sees the true world: a pilot decides from its scan, its perceived
+//! hulls, its own state and the messages it received.
+
+mod config;
+mod follower;
+mod leader;
+mod message;
+mod separation;
+pub mod testing;
+mod view;
+
+pub use config::{BehaviorError, BehaviorParams};
+pub use follower::{FollowerPilot, FollowerSetup};
+pub use leader::{LeaderPilot, LeaderSetup};
+pub use message::{LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate};
+pub use separation::{GUARD_FACTOR, keep_apart};
+pub use view::{ObstacleView, VEHICLE_MASK_RADIUS};
+
+use shoal_formation::FormationKind;
+use shoal_geom::{Hull, Pose, Scan};
+
+/// Everything a pilot may know at a decision tick.
+#[derive(Debug, Clone, Copy)]
+pub struct Observation<'a> {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// The vehicle's own pose (from its navigation system).
+    pub pose: Pose,
+    /// The vehicle's own surge speed, m/s.
+    pub speed: f64,
+    /// The latest sonar ping.
+    pub scan: &'a Scan,
+    /// The perceived obstacles (the vehicle's hull memory); may include other vehicles, which
+    /// pilots tell apart using the messages they received.
+    pub hulls: &'a [Hull],
+    /// Messages delivered since the previous decision, oldest first.
+    pub inbox: &'a [Message],
+}
+
+/// What the vehicle is told to do: the paper's decision velocity (speed magnitude and heading).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// Surge speed set-point, m/s (never negative).
+    pub speed: f64,
+    /// Heading set-point, rad (world frame), in (-pi, pi].
+    pub heading: f64,
+}
+
+/// The behaviour a pilot chose at a tick (the row of the selection matrix J that is 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum BehaviorKind {
+    /// Toward the goal (leader) or the virtual target (follower).
+    MoveToGoal,
+    /// The sector planner's heading (followers: toward the circle-intersection target).
+    AvoidObstacle,
+    /// Hold heading and slow down while the virtual target is behind (followers).
+    Keep,
+    /// Track the leader's trajectory points in an established inline formation (followers).
+    Follow,
+    /// Straight to the new slot after a formation-change command (followers).
+    Reform,
+    /// At the goal: stopped.
+    Hold,
+    /// A baseline's own behaviour (APF, RRT, ...), for timelines.
+    Other,
+}
+
+impl BehaviorKind {
+    /// A short lower-case name for tables and CSV files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::MoveToGoal => "move_to_goal",
+            Self::AvoidObstacle => "avoid_obstacle",
+            Self::Keep => "keep",
+            Self::Follow => "follow",
+            Self::Reform => "reform",
+            Self::Hold => "hold",
+            Self::Other => "other",
+        }
+    }
+
+    /// Whether the vehicle is avoiding an obstacle (for the recovery-time metric).
+    pub fn is_avoiding(self) -> bool {
+        self == Self::AvoidObstacle
+    }
+}
+
+/// How the pilot is doing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PilotStatus {
+    /// On its way.
+    Underway,
+    /// At its goal (a follower: at its slot with the leader arrived).
+    Arrived,
+    /// The planner found no admissible heading; the command turns toward the most open sector at
+    /// minimum speed. A simulator ends the run if this lasts.
+    NoAdmissibleHeading,
+    /// The pilot has no information to act on (a follower that has not heard its leader).
+    Waiting,
+    /// A baseline's own failure mode (an APF local minimum, an RRT out of budget), by name.
+    Stuck(&'static str),
+}
+
+/// A pilot's answer at one decision tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Decision {
+    /// Speed and heading set-points for the autopilot.
+    pub command: Command,
+    /// The behaviour chosen.
+    pub behavior: BehaviorKind,
+    /// How the pilot is doing.
+    pub status: PilotStatus,
+    /// The formation the vehicle believes is commanded, if it flies in one.
+    pub formation: Option<FormationKind>,
+}
+
+/// The decision seam: from what one vehicle knows, decide its speed and heading, and say what it
+/// tells the others. The proposed method's leader and followers implement it, and so does every
+/// baseline, so a simulator runs any of them unchanged.
+pub trait Pilot {
+    /// Decides, pushing any messages to send into `outbox`.
+    fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision;
+
+    /// The latest per-sector planner terms, for plots; empty for pilots without sectors.
+    fn sector_terms(&self) -> &[shoal_planner::SectorTerms] {
+        &[]
+    }
+}
+
+impl<P: Pilot + ?Sized> Pilot for Box<P> {
+    fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
+        (**self).decide(observation, outbox)
+    }
+
+    fn sector_terms(&self) -> &[shoal_planner::SectorTerms] {
+        (**self).sector_terms()
+    }
+}

@@ -1,0 +1,96 @@
+//! What vehicles tell each other (paper §2.2: the leader transmits its pose and the formation
+//! parameters; followers report their state so that everyone can keep apart).
+
+use std::sync::Arc;
+
+use shoal_formation::Formation;
+use shoal_geom::Pose;
+
+/// A vehicle's index in its group: 0 is the leader in the proposed method.
+pub type VehicleId = usize;
+
+/// One message on the acoustic link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    /// Who sent it.
+    pub from: VehicleId,
+    /// When it was sent, s (simulation time).
+    pub sent_at_s: f64,
+    /// What it says.
+    pub body: MessageBody,
+}
+
+/// The kinds of message.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MessageBody {
+    /// The leader's broadcast.
+    Leader(LeaderBroadcast),
+    /// Any other vehicle's state report.
+    Member(MemberState),
+}
+
+/// The leader's broadcast: its pose and speed, the commanded formation, and whether it arrived.
+/// Followers keep the positions as the leader's trajectory points (§2.4-4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeaderBroadcast {
+    /// The leader's pose when sent.
+    pub pose: Pose,
+    /// The leader's surge speed, m/s.
+    pub speed: f64,
+    /// The commanded formation (shared, cheap to clone).
+    pub formation: Arc<Formation>,
+    /// Increments at every formation-change command, so a follower knows a command is new.
+    pub formation_seq: u32,
+    /// Whether the leader has reached the goal and stopped.
+    pub arrived: bool,
+}
+
+/// A vehicle's state report.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MemberState {
+    /// Its pose when sent.
+    pub pose: Pose,
+    /// Its surge speed, m/s.
+    pub speed: f64,
+}
+
+/// Where a vehicle that reported `pose` and `speed` `age_s` seconds ago is now, by dead
+/// reckoning along its heading (capped at 10 s, beyond which the report is too old to push).
+pub fn extrapolate(pose: &Pose, speed: f64, age_s: f64) -> Pose {
+    let age = if age_s.is_finite() {
+        age_s.clamp(0.0, 10.0)
+    } else {
+        0.0
+    };
+    Pose {
+        position: pose.position + shoal_geom::heading_vector(pose.heading) * (speed * age),
+        heading: pose.heading,
+    }
+}
+
+/// The latest report of each other vehicle, by sender.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Roster {
+    latest: Vec<(VehicleId, f64, MemberState)>,
+}
+
+impl Roster {
+    /// Keeps `state` if it is newer than what we have from `from`.
+    pub(crate) fn absorb(&mut self, from: VehicleId, sent_at_s: f64, state: MemberState) {
+        match self.latest.iter_mut().find(|(id, _, _)| *id == from) {
+            Some(entry) if entry.1 <= sent_at_s => *entry = (from, sent_at_s, state),
+            Some(_) => {}
+            None => self.latest.push((from, sent_at_s, state)),
+        }
+    }
+
+    /// Everyone's dead-reckoned position at `now_s`, except `me`, into `out`.
+    pub(crate) fn positions(&self, now_s: f64, me: VehicleId, out: &mut Vec<shoal_geom::DVec2>) {
+        out.extend(
+            self.latest
+                .iter()
+                .filter(|(id, _, _)| *id != me)
+                .map(|(_, t, s)| extrapolate(&s.pose, s.speed, now_s - t).position),
+        );
+    }
+}

@@ -1,0 +1,112 @@
+//! A pilot's picture of the obstacles: its sonar returns and perceived hulls, minus whatever
+//! belongs to the other vehicles it knows about from their messages (they are kept apart by
+//! [`crate::keep_apart`], not avoided as obstacles).
+
+use shoal_geom::{DVec2, Hull, Pose, Scan, SectorLayout};
+use shoal_planner::{corridor_range, corridor_ranges};
+
+/// How close to a known vehicle's (extrapolated) position a return must be to count as that
+/// vehicle, m: half a hull length plus what a few seconds of dead reckoning can be off by.
+pub const VEHICLE_MASK_RADIUS: f64 = 4.0;
+
+/// Spacing of the points sampled along a hull's edges, m.
+const EDGE_SAMPLE_SPACING: f64 = 1.0;
+
+/// The obstacles a pilot plans around, rebuilt every decision (buffers are reused).
+#[derive(Debug, Clone, Default)]
+pub struct ObstacleView {
+    points: Vec<DVec2>,
+    hull_ids: Vec<usize>,
+    sees_obstacle: bool,
+    sector_ranges: Vec<f64>,
+}
+
+fn near_any(p: DVec2, vehicles: &[DVec2], radius: f64) -> bool {
+    vehicles
+        .iter()
+        .any(|v| v.distance_squared(p) <= radius * radius)
+}
+
+impl ObstacleView {
+    /// Rebuilds the view from a scan and the perceived hulls, ignoring returns and hulls within
+    /// [`VEHICLE_MASK_RADIUS`] of the `vehicles`, and hulls beyond `reach` of `origin`.
+    pub fn update(&mut self, scan: &Scan, hulls: &[Hull], vehicles: &[DVec2], reach: f64) {
+        self.points.clear();
+        self.hull_ids.clear();
+        self.sees_obstacle = false;
+        let origin = scan.pose.position;
+        for hit in &scan.hits {
+            if !near_any(hit.point_in_world, vehicles, VEHICLE_MASK_RADIUS) {
+                self.points.push(hit.point_in_world);
+                self.sees_obstacle = true;
+            }
+        }
+        for (id, hull) in hulls.iter().enumerate() {
+            let vertices = hull.vertices();
+            if vertices
+                .iter()
+                .all(|v| near_any(*v, vehicles, VEHICLE_MASK_RADIUS))
+            {
+                continue;
+            }
+            if hull.distance_to_point(origin) > reach {
+                continue;
+            }
+            self.hull_ids.push(id);
+            let n = vertices.len();
+            for i in 0..n {
+                let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+                let steps = if n == 1 {
+                    0
+                } else {
+                    (a.distance(b) / EDGE_SAMPLE_SPACING).ceil() as usize
+                };
+                self.points.push(a);
+                for k in 1..steps {
+                    self.points.push(a.lerp(b, k as f64 / steps as f64));
+                }
+            }
+        }
+    }
+
+    /// Whether the sonar currently sees an obstacle (not a vehicle) in its fan: the paper's
+    /// "obstacles exist within the forward-looking sonar's field of view".
+    pub fn sees_obstacle(&self) -> bool {
+        self.sees_obstacle
+    }
+
+    /// The obstacle points (returns and hull edge samples).
+    pub fn points(&self) -> &[DVec2] {
+        &self.points
+    }
+
+    /// Indices (into the hulls given to [`ObstacleView::update`]) of the hulls that are obstacles.
+    pub fn hull_ids(&self) -> &[usize] {
+        &self.hull_ids
+    }
+
+    /// Free travel along `heading` for a vehicle needing `half_width` of room, capped at
+    /// `max_range`.
+    pub fn range_along(&self, origin: DVec2, heading: f64, half_width: f64, max_range: f64) -> f64 {
+        corridor_range(origin, heading, half_width, max_range, &self.points)
+    }
+
+    /// Per-sector free travel for the planner (see [`shoal_planner::corridor_ranges`]).
+    pub fn sector_ranges(
+        &mut self,
+        layout: &SectorLayout,
+        pose: &Pose,
+        half_width: f64,
+        max_range: f64,
+    ) -> &[f64] {
+        corridor_ranges(
+            layout,
+            pose,
+            half_width,
+            max_range,
+            &self.points,
+            &mut self.sector_ranges,
+        );
+        &self.sector_ranges
+    }
+}
