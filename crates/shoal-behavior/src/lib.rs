@@ -4,6 +4,12 @@
 //! shoal-geom only, and never sees the true world: a pilot decides from its scan, its perceived
 //! hulls, its own state and the messages it received.
 
+/// The formation geometry the behaviours use, re-exported so the layers above need not depend on
+/// it directly.
+pub use shoal_formation as formation;
+/// The planners the behaviours use, re-exported likewise.
+pub use shoal_planner as planner;
+
 mod config;
 mod follower;
 mod leader;

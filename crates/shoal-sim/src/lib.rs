@@ -1,0 +1,54 @@
+//! shoal-sim: scenario files (RON, parsed then validated), the deterministic tick loop with its
+//! comms model and ground-truth checks, the recorder and the paper's metrics. It knows the
+//! [`shoal_behavior::Pilot`] seam, never a concrete baseline: whoever builds a run hands it the
+//! pilots. It may read files and the clock (it is the harness); nothing below it does.
+
+pub mod comms;
+pub mod metrics;
+pub mod record;
+pub mod scenario;
+pub mod sim;
+
+pub use metrics::{Metrics, SwitchRecord, VehicleMetrics};
+pub use record::{FormationSwitch, Frame, Recorder, Recording, VehicleTrack};
+pub use scenario::{Role, Scenario, ScenarioError, VehicleModel, VehicleSpec};
+pub use sim::{Contact, Observer, Outcome, SimError, Simulation, Tick, VehicleSample};
+
+use shoal_behavior::{
+    BehaviorError, FollowerPilot, FollowerSetup, LeaderPilot, LeaderSetup, Pilot,
+};
+
+/// The proposed method's pilots for a scenario: the leader, then one follower per slot.
+pub fn proposed_pilots(scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, BehaviorError> {
+    let mut pilots: Vec<Box<dyn Pilot>> = Vec::with_capacity(scenario.vehicles.len());
+    for spec in &scenario.vehicles {
+        match spec.slot {
+            None => pilots.push(Box::new(LeaderPilot::new(
+                LeaderSetup {
+                    id: spec.id,
+                    goal: scenario.goal,
+                    original: scenario.formation.clone(),
+                    narrow: scenario.narrow.clone(),
+                },
+                scenario.behavior,
+            )?)),
+            Some(slot) => pilots.push(Box::new(FollowerPilot::new(
+                FollowerSetup {
+                    id: spec.id,
+                    leader: 0,
+                    slot,
+                },
+                scenario.behavior,
+            )?)),
+        }
+    }
+    Ok(pilots)
+}
+
+/// Runs `scenario` with `pilots` to the end and returns its recording.
+pub fn run(scenario: &Scenario, pilots: Vec<Box<dyn Pilot>>) -> Result<Recording, SimError> {
+    let mut sim = Simulation::new(scenario, pilots)?;
+    let mut recorder = Recorder::new(scenario);
+    sim.run(&mut recorder);
+    Ok(recorder.into_recording())
+}

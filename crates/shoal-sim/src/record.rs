@@ -1,0 +1,234 @@
+//! The recorder: an observer that keeps the frames at the recording rate and the running figures
+//! every tick (path length, heading change, clearance, inter-vehicle distances, formation
+//! deviation and switches, recovery episodes, decision times). Metrics are computed from it.
+
+use shoal_behavior::BehaviorKind;
+use shoal_behavior::formation::{FormationKind, RecoveryTracker, deviation};
+use shoal_geom::{DVec2, angle_diff};
+
+use crate::scenario::Scenario;
+use crate::sim::{Observer, Outcome, Tick, VehicleSample};
+
+/// One recorded frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Every vehicle, by id.
+    pub vehicles: Vec<VehicleSample>,
+    /// The formation the leader commands.
+    pub formation: Option<FormationKind>,
+    /// Formation deviation delta against that formation, m (groups only).
+    pub delta: Option<f64>,
+}
+
+/// A change of commanded formation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FormationSwitch {
+    /// When the leader's decision first reported the new formation, s.
+    pub time_s: f64,
+    /// The formation before.
+    pub from: FormationKind,
+    /// The formation after.
+    pub to: FormationKind,
+}
+
+/// Running figures of one vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VehicleTrack {
+    /// Distance travelled, m.
+    pub path_length_m: f64,
+    /// Total absolute heading change while the vehicle was avoiding obstacles, rad (the paper's
+    /// smoothness measure).
+    pub heading_change_avoiding_rad: f64,
+    /// Total absolute heading change over the whole run, rad.
+    pub heading_change_rad: f64,
+    /// Smallest ground-truth clearance to an obstacle, m.
+    pub min_clearance_m: f64,
+    /// When it first reported arrival, s.
+    pub arrived_at_s: Option<f64>,
+    /// Sum of its decision times, ns.
+    pub decide_ns_total: u64,
+    /// Slowest decision, ns.
+    pub decide_ns_max: u64,
+    /// Number of decisions.
+    pub decisions: u64,
+    /// Time spent in each behaviour, s, indexed like [`BEHAVIORS`].
+    pub behavior_time_s: [f64; 7],
+}
+
+/// The behaviours in the order of [`VehicleTrack::behavior_time_s`].
+pub const BEHAVIORS: [BehaviorKind; 7] = [
+    BehaviorKind::MoveToGoal,
+    BehaviorKind::AvoidObstacle,
+    BehaviorKind::Keep,
+    BehaviorKind::Follow,
+    BehaviorKind::Reform,
+    BehaviorKind::Hold,
+    BehaviorKind::Other,
+];
+
+/// Everything a run leaves behind.
+#[derive(Debug, Clone)]
+pub struct Recording {
+    /// Frames at the recording rate (and t = 0).
+    pub frames: Vec<Frame>,
+    /// Per-vehicle running figures, by id.
+    pub tracks: Vec<VehicleTrack>,
+    /// Smallest centre distance between two vehicles, m.
+    pub min_inter_vehicle_m: Option<f64>,
+    /// Largest centre distance between two vehicles, m.
+    pub max_inter_vehicle_m: Option<f64>,
+    /// Formation changes the leader commanded.
+    pub switches: Vec<FormationSwitch>,
+    /// Completed recovery episodes, s each.
+    pub recovery_times_s: Vec<f64>,
+    /// Whether the last avoidance episode had not recovered when the run ended.
+    pub recovery_pending: bool,
+    /// Mean delta over the recorded frames, m.
+    pub mean_delta_m: Option<f64>,
+    /// Delta at the last recorded frame, m.
+    pub final_delta_m: Option<f64>,
+    /// How the run ended.
+    pub outcome: Option<Outcome>,
+}
+
+/// Records a run of `scenario`.
+#[derive(Debug)]
+pub struct Recorder<'s> {
+    scenario: &'s Scenario,
+    recording: Recording,
+    last: Vec<VehicleSample>,
+    last_time_s: f64,
+    recovery: RecoveryTracker,
+    delta_sum: f64,
+    delta_count: usize,
+    positions: Vec<DVec2>,
+}
+
+impl<'s> Recorder<'s> {
+    /// A recorder for a run of `scenario`.
+    pub fn new(scenario: &'s Scenario) -> Self {
+        let recovery = RecoveryTracker::new(scenario.recovery_threshold).unwrap_or_default();
+        Self {
+            scenario,
+            recording: Recording {
+                frames: Vec::new(),
+                tracks: vec![
+                    VehicleTrack {
+                        min_clearance_m: f64::INFINITY,
+                        ..Default::default()
+                    };
+                    scenario.vehicles.len()
+                ],
+                min_inter_vehicle_m: None,
+                max_inter_vehicle_m: None,
+                switches: Vec::new(),
+                recovery_times_s: Vec::new(),
+                recovery_pending: false,
+                mean_delta_m: None,
+                final_delta_m: None,
+                outcome: None,
+            },
+            last: Vec::new(),
+            last_time_s: 0.0,
+            recovery,
+            delta_sum: 0.0,
+            delta_count: 0,
+            positions: Vec::new(),
+        }
+    }
+
+    /// The recording so far (complete once the run has finished).
+    pub fn recording(&self) -> &Recording {
+        &self.recording
+    }
+
+    /// Takes the recording.
+    pub fn into_recording(self) -> Recording {
+        self.recording
+    }
+}
+
+impl Observer for Recorder<'_> {
+    fn on_tick(&mut self, tick: &Tick<'_>) {
+        let r = &mut self.recording;
+        let dt = tick.time_s - self.last_time_s;
+        for (k, v) in tick.vehicles.iter().enumerate() {
+            let track = &mut r.tracks[k];
+            track.min_clearance_m = track.min_clearance_m.min(v.clearance_m);
+            if let Some(prev) = self.last.get(k) {
+                track.path_length_m += prev.pose.position.distance(v.pose.position);
+                let turn = angle_diff(v.pose.heading, prev.pose.heading).abs();
+                track.heading_change_rad += turn;
+                if prev.behavior.is_avoiding() {
+                    track.heading_change_avoiding_rad += turn;
+                }
+                let index = BEHAVIORS
+                    .iter()
+                    .position(|b| *b == prev.behavior)
+                    .unwrap_or(6);
+                track.behavior_time_s[index] += dt;
+            }
+            if tick.decided {
+                track.decide_ns_total += v.decide_ns;
+                track.decide_ns_max = track.decide_ns_max.max(v.decide_ns);
+                track.decisions += 1;
+            }
+            if track.arrived_at_s.is_none() && v.status == shoal_behavior::PilotStatus::Arrived {
+                track.arrived_at_s = Some(tick.time_s);
+            }
+        }
+        for (i, a) in tick.vehicles.iter().enumerate() {
+            for b in &tick.vehicles[i + 1..] {
+                let d = a.pose.position.distance(b.pose.position);
+                r.min_inter_vehicle_m = Some(r.min_inter_vehicle_m.map_or(d, |m| m.min(d)));
+                r.max_inter_vehicle_m = Some(r.max_inter_vehicle_m.map_or(d, |m| m.max(d)));
+            }
+        }
+        let formation = tick.vehicles.first().and_then(|l| l.formation);
+        if let (Some(prev), Some(now)) = (self.last.first().and_then(|l| l.formation), formation)
+            && prev != now
+        {
+            r.switches.push(FormationSwitch {
+                time_s: tick.time_s,
+                from: prev,
+                to: now,
+            });
+        }
+        if tick.on_record_rate {
+            let delta = if tick.vehicles.len() >= 2 {
+                self.positions.clear();
+                self.positions
+                    .extend(tick.vehicles.iter().map(|v| v.pose.position));
+                deviation(&self.positions, self.scenario.formation_of(formation)).ok()
+            } else {
+                None
+            };
+            if let Some(d) = delta {
+                self.delta_sum += d;
+                self.delta_count += 1;
+                r.mean_delta_m = Some(self.delta_sum / self.delta_count as f64);
+                r.final_delta_m = Some(d);
+                let avoiding = tick.vehicles.iter().any(|v| v.behavior.is_avoiding());
+                if let Ok(Some(_)) = self.recovery.update(tick.time_s, avoiding, d) {
+                    r.recovery_times_s = self.recovery.recovery_times().to_vec();
+                }
+                r.recovery_pending = self.recovery.pending().is_some();
+            }
+            r.frames.push(Frame {
+                time_s: tick.time_s,
+                vehicles: tick.vehicles.to_vec(),
+                formation,
+                delta,
+            });
+        }
+        self.last.clear();
+        self.last.extend_from_slice(tick.vehicles);
+        self.last_time_s = tick.time_s;
+    }
+
+    fn on_finish(&mut self, outcome: &Outcome) {
+        self.recording.outcome = Some(*outcome);
+    }
+}

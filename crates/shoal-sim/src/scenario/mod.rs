@@ -1,0 +1,697 @@
+//! Scenarios: a RON file ([`raw::RawScenario`]) parsed, then validated into a [`Scenario`] whose
+//! every field is known to be usable (two stages, like ripgrep's flags). Every error names the
+//! file, the line and column where RON gives one, the field, the value and the reason.
+
+pub mod raw;
+
+use std::fmt::Display;
+use std::path::Path;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use shoal_behavior::BehaviorParams;
+use shoal_behavior::formation::{Formation, FormationKind, Slot, virtual_target};
+use shoal_behavior::planner::SectorPlannerConfig;
+use shoal_geom::{
+    DVec2, Obstacle, PerceptionConfig, Pose, Sonar, SonarConfig, SonarNoise, World, deg,
+};
+use shoal_vehicle::{Current, Fossen3DofParams, GaussMarkov, Hull, KinematicParams, TimeStep};
+
+use raw::{RawCurrent, RawFormation, RawObstacle, RawRole, RawScenario};
+
+/// Why a scenario could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{origin}: cannot read: {source}")]
+    Io {
+        /// The file.
+        origin: String,
+        /// What the OS said.
+        source: std::io::Error,
+    },
+    /// The RON is malformed or has an unknown or missing field.
+    #[error("{origin}:{line}:{column}: {message}")]
+    Parse {
+        /// The file.
+        origin: String,
+        /// Line of the error, 1-based.
+        line: usize,
+        /// Column of the error, 1-based.
+        column: usize,
+        /// What RON said.
+        message: String,
+    },
+    /// A value is out of its range or inconsistent with another.
+    #[error("{origin}: {field} = {value}: {reason}")]
+    Invalid {
+        /// The file.
+        origin: String,
+        /// The field, as a path into the file (`vehicles[2].start`).
+        field: String,
+        /// The value found.
+        value: String,
+        /// Why it cannot be used.
+        reason: String,
+    },
+}
+
+/// A vehicle's part in the group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Plans the group's path and chooses the formation.
+    Leader,
+    /// Keeps its slot.
+    Follower,
+}
+
+impl Role {
+    /// Lower-case name for CSV and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Leader => "leader",
+            Self::Follower => "follower",
+        }
+    }
+}
+
+/// One vehicle of the scenario.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleSpec {
+    /// Its id: 0 is the leader, followers 1..=n in slot order.
+    pub id: usize,
+    /// Leader or follower.
+    pub role: Role,
+    /// A follower's slot index in the formations.
+    pub slot: Option<usize>,
+    /// Where it starts.
+    pub start: Pose,
+}
+
+/// Which vehicle model to simulate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VehicleModel {
+    /// The 3-DOF Fossen-form model with the REMUS 100 preset.
+    Remus100(Fossen3DofParams),
+    /// The kinematic model.
+    Kinematic(KinematicParams),
+}
+
+impl VehicleModel {
+    /// The hull dimensions of the model.
+    pub fn hull(&self) -> Hull {
+        match self {
+            Self::Remus100(p) => p.hull(),
+            Self::Kinematic(p) => Hull {
+                length: p.length,
+                beam: p.beam,
+            },
+        }
+    }
+}
+
+/// The acoustic link's model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommsConfig {
+    /// Minimum interval between two messages of one sender, s.
+    pub period_s: f64,
+    /// Delay from sending to delivery, s.
+    pub latency_s: f64,
+    /// Probability that a message is lost, per recipient.
+    pub loss_probability: f64,
+    /// Maximum range, m.
+    pub range_m: Option<f64>,
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Short name (used for the output folder).
+    pub name: String,
+    /// What the scenario stands for.
+    pub description: String,
+    /// Seed of every random draw of the run.
+    pub seed: u64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Dynamics step.
+    pub dt: TimeStep,
+    /// Dynamics steps per decision.
+    pub steps_per_decision: u32,
+    /// Dynamics steps per sonar ping.
+    pub steps_per_ping: u32,
+    /// Dynamics steps per recorded frame.
+    pub steps_per_record: u32,
+    /// The true world.
+    pub world: World,
+    /// The vehicles, leader first.
+    pub vehicles: Vec<VehicleSpec>,
+    /// The vehicle model.
+    pub model: VehicleModel,
+    /// The original formation.
+    pub formation: Formation,
+    /// The formation for narrow water.
+    pub narrow: Formation,
+    /// The obstacle-avoidance goal.
+    pub goal: DVec2,
+    /// The sonar (validated).
+    pub sonar: SonarConfig,
+    /// Clustering and memory.
+    pub perception: PerceptionConfig,
+    /// Behaviour parameters (validated).
+    pub behavior: BehaviorParams,
+    /// Formation deviation below which the formation counts as recovered, m.
+    pub recovery_threshold: f64,
+    /// The acoustic link.
+    pub comms: CommsConfig,
+    /// The ocean current at t = 0.
+    pub current: Current,
+    /// A vehicle trapped (or stuck) this long ends the run, s.
+    pub trapped_after_s: f64,
+    /// The file as written, for tools that need a field the domain type does not carry.
+    pub raw: RawScenario,
+}
+
+struct Checker<'a> {
+    origin: &'a str,
+}
+
+impl Checker<'_> {
+    fn invalid(
+        &self,
+        field: impl Into<String>,
+        value: impl Display,
+        reason: impl Into<String>,
+    ) -> ScenarioError {
+        ScenarioError::Invalid {
+            origin: self.origin.to_string(),
+            field: field.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    fn positive(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(field, value, "must be finite and > 0"))
+        }
+    }
+
+    fn non_negative(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(value)
+        } else {
+            Err(self.invalid(field, value, "must be finite and >= 0"))
+        }
+    }
+
+    fn finite_point(&self, field: &str, p: (f64, f64)) -> Result<DVec2, ScenarioError> {
+        if p.0.is_finite() && p.1.is_finite() {
+            Ok(DVec2::new(p.0, p.1))
+        } else {
+            Err(self.invalid(
+                field,
+                format!("({}, {})", p.0, p.1),
+                "coordinates must be finite",
+            ))
+        }
+    }
+
+    fn steps(&self, field: &str, dynamics_hz: f64, hz: f64) -> Result<u32, ScenarioError> {
+        self.positive(field, hz)?;
+        let ratio = dynamics_hz / hz;
+        let steps = ratio.round();
+        if steps < 1.0 || (ratio - steps).abs() > 1e-9 * ratio.max(1.0) || steps > u32::MAX as f64 {
+            return Err(self.invalid(
+                field,
+                hz,
+                format!("must divide rates.dynamics_hz ({dynamics_hz}) a whole number of times"),
+            ));
+        }
+        Ok(steps as u32)
+    }
+
+    fn formation(&self, field: &str, raw: &RawFormation) -> Result<Formation, ScenarioError> {
+        let result = match raw {
+            RawFormation::Single => Formation::new(FormationKind::Custom, Vec::new()),
+            RawFormation::Triangle {
+                distance,
+                angle_deg,
+            } => Formation::triangle(*distance, deg(*angle_deg)),
+            RawFormation::Inline { spacing, followers } => Formation::inline(*spacing, *followers),
+            RawFormation::FiveVehicle => Ok(Formation::five_vehicle()),
+            RawFormation::Slots(slots) => Formation::new(
+                FormationKind::Custom,
+                slots
+                    .iter()
+                    .map(|&(l, phi)| Slot::new(l, deg(phi)))
+                    .collect(),
+            ),
+        };
+        result.map_err(|e| self.invalid(field, format!("{raw:?}"), e.to_string()))
+    }
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let origin = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            origin: origin.clone(),
+            source,
+        })?;
+        Self::from_ron(&text, &origin)
+    }
+
+    /// Parses and validates RON text; `origin` names it in errors (a path, or `<memory>`).
+    pub fn from_ron(text: &str, origin: &str) -> Result<Self, ScenarioError> {
+        let raw: RawScenario = ron::from_str(text).map_err(|e| ScenarioError::Parse {
+            origin: origin.to_string(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })?;
+        Self::validate(raw, origin)
+    }
+
+    /// Validates a parsed file.
+    pub fn validate(raw: RawScenario, origin: &str) -> Result<Self, ScenarioError> {
+        let c = Checker { origin };
+        if raw.name.is_empty()
+            || !raw
+                .name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_')
+        {
+            return Err(c.invalid(
+                "name",
+                format!("{:?}", raw.name),
+                "must be non-empty letters, digits, '-' or '_'",
+            ));
+        }
+        c.positive("duration_s", raw.duration_s)?;
+        c.positive("trapped_after_s", raw.trapped_after_s)?;
+        let r = raw.rates;
+        let dynamics_hz = c.positive("rates.dynamics_hz", r.dynamics_hz)?;
+        let dt = TimeStep::new(1.0 / dynamics_hz)
+            .map_err(|e| c.invalid("rates.dynamics_hz", r.dynamics_hz, e.to_string()))?;
+        let steps_per_decision = c.steps("rates.decision_hz", dynamics_hz, r.decision_hz)?;
+        let steps_per_ping = c.steps("rates.sonar_hz", dynamics_hz, r.sonar_hz)?;
+        let steps_per_record = c.steps("rates.record_hz", dynamics_hz, r.record_hz)?;
+
+        let model = match raw.model {
+            raw::RawModel::Remus100 => VehicleModel::Remus100(Fossen3DofParams::remus100()),
+            raw::RawModel::Kinematic => VehicleModel::Kinematic(KinematicParams::remus100_like()),
+        };
+        let hull_radius = model.hull().bounding_radius();
+
+        let formation = c.formation("formation", &raw.formation)?;
+        let narrow = c.formation("narrow_formation", &raw.narrow_formation)?;
+        let leaders = raw
+            .vehicles
+            .iter()
+            .filter(|v| v.role == RawRole::Leader)
+            .count();
+        if leaders != 1 {
+            return Err(c.invalid(
+                "vehicles",
+                format!("{leaders} leaders"),
+                "there must be exactly one leader",
+            ));
+        }
+        let followers = raw.vehicles.len() - 1;
+        if formation.follower_count() != followers {
+            return Err(c.invalid(
+                "formation",
+                format!("{} slots", formation.follower_count()),
+                format!("must have one slot per follower ({followers} followers)"),
+            ));
+        }
+        if narrow.follower_count() != followers {
+            return Err(c.invalid(
+                "narrow_formation",
+                format!("{} slots", narrow.follower_count()),
+                format!("must have one slot per follower ({followers} followers)"),
+            ));
+        }
+
+        // Obstacles.
+        let mut obstacles = Vec::with_capacity(raw.world.obstacles.len());
+        for (i, o) in raw.world.obstacles.iter().enumerate() {
+            let field = format!("world.obstacles[{i}]");
+            let built = match o {
+                RawObstacle::Circle { center, radius } => {
+                    Obstacle::circle(DVec2::new(center.0, center.1), *radius)
+                }
+                RawObstacle::Rect {
+                    center,
+                    size,
+                    rotation_deg,
+                } => Obstacle::rect(
+                    DVec2::new(center.0, center.1),
+                    DVec2::new(size.0, size.1) * 0.5,
+                    deg(*rotation_deg),
+                ),
+                RawObstacle::Polygon { vertices } => Obstacle::polygon(
+                    &vertices
+                        .iter()
+                        .map(|&(x, y)| DVec2::new(x, y))
+                        .collect::<Vec<_>>(),
+                ),
+            };
+            obstacles.push(built.map_err(|e| c.invalid(field, format!("{o:?}"), e.to_string()))?);
+        }
+
+        let goal = c.finite_point("goal", raw.goal)?;
+        // Starts: the leader's is required; a follower without one starts at its slot.
+        let leader_raw = raw
+            .vehicles
+            .iter()
+            .position(|v| v.role == RawRole::Leader)
+            .unwrap_or(0);
+        let leader_start = match raw.vehicles[leader_raw].start {
+            Some((x, y, h)) if x.is_finite() && y.is_finite() && h.is_finite() => {
+                Pose::new(DVec2::new(x, y), deg(h))
+            }
+            Some(s) => {
+                return Err(c.invalid(
+                    format!("vehicles[{leader_raw}].start"),
+                    format!("{s:?}"),
+                    "must be finite",
+                ));
+            }
+            None => {
+                return Err(c.invalid(
+                    format!("vehicles[{leader_raw}].start"),
+                    "none",
+                    "the leader needs a start",
+                ));
+            }
+        };
+        let mut vehicles = vec![VehicleSpec {
+            id: 0,
+            role: Role::Leader,
+            slot: None,
+            start: leader_start,
+        }];
+        let mut file_index = vec![leader_raw];
+        for (i, v) in raw
+            .vehicles
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.role == RawRole::Follower)
+        {
+            let slot = vehicles.len() - 1;
+            let start = match v.start {
+                Some((x, y, h)) if x.is_finite() && y.is_finite() && h.is_finite() => {
+                    Pose::new(DVec2::new(x, y), deg(h))
+                }
+                Some(s) => {
+                    return Err(c.invalid(
+                        format!("vehicles[{i}].start"),
+                        format!("{s:?}"),
+                        "must be finite",
+                    ));
+                }
+                None => virtual_target(&leader_start, &formation.slots()[slot]),
+            };
+            vehicles.push(VehicleSpec {
+                id: vehicles.len(),
+                role: Role::Follower,
+                slot: Some(slot),
+                start,
+            });
+            file_index.push(i);
+        }
+
+        if let Some(field) = &raw.world.field {
+            let keep_clear: Vec<DVec2> = vehicles
+                .iter()
+                .map(|v| v.start.position)
+                .chain([goal])
+                .collect();
+            obstacles.extend(generate_field(&c, field, &keep_clear, &obstacles)?);
+        }
+        let world = World::new(obstacles);
+
+        for (v, &i) in vehicles.iter().zip(&file_index) {
+            if let Some((id, d)) = world.nearest(v.start.position, hull_radius) {
+                return Err(c.invalid(
+                    format!("vehicles[{i}].start"),
+                    format!("({:.2}, {:.2})", v.start.position.x, v.start.position.y),
+                    format!("the vehicle overlaps obstacle {id} (clearance {d:.2} m < hull radius {hull_radius:.2} m)"),
+                ));
+            }
+        }
+        for (a, b) in vehicles
+            .iter()
+            .enumerate()
+            .flat_map(|(k, a)| vehicles[k + 1..].iter().map(move |b| (a, b)))
+        {
+            let d = a.start.position.distance(b.start.position);
+            if d < 2.0 * hull_radius {
+                return Err(c.invalid(
+                    format!("vehicles[{}].start", file_index[b.id]),
+                    format!("({:.2}, {:.2})", b.start.position.x, b.start.position.y),
+                    format!("overlaps vehicle {} ({d:.2} m apart)", a.id),
+                ));
+            }
+        }
+        if let Some(id) = world.obstacle_at(goal) {
+            return Err(c.invalid(
+                "goal",
+                format!("({}, {})", goal.x, goal.y),
+                format!("lies inside obstacle {id}"),
+            ));
+        }
+
+        let s = raw.sonar;
+        let sonar = SonarConfig {
+            opening: deg(s.opening_deg),
+            max_range: s.range,
+            sectors: s.sectors,
+            beams_per_sector: s.beams_per_sector,
+            noise: SonarNoise {
+                range_sigma: s.range_sigma,
+                dropout_probability: s.dropout_probability,
+                clutter_probability: s.clutter_probability,
+            },
+        };
+        Sonar::new(sonar).map_err(|e| c.invalid("sonar", format!("{s:?}"), e.to_string()))?;
+        let p = raw.perception;
+        let perception = PerceptionConfig {
+            link_distance: p.link_distance,
+            min_incidence: deg(p.min_incidence_deg),
+            memory_s: p.memory_s,
+            merge_distance: p.merge_distance,
+        }
+        .validate()
+        .map_err(|e| c.invalid(format!("perception.{}", e.field), e.value, e.to_string()))?;
+
+        let b = raw.behavior;
+        let behavior = BehaviorParams {
+            planner: SectorPlannerConfig {
+                opening: sonar.opening,
+                sectors: sonar.sectors,
+                alpha: b.alpha,
+                beta: b.beta,
+                risk_distance: b.risk_distance,
+            },
+            leader_speed: b.leader_speed,
+            min_speed: b.min_speed,
+            max_speed: b.max_speed,
+            speed_gain: b.speed_gain,
+            leader_avoid_range: b.leader_avoid_range,
+            follower_avoid_range: b.follower_avoid_range,
+            obstacle_safety: b.obstacle_safety,
+            vehicle_spacing: b.vehicle_spacing,
+            inline_safety: b.inline_safety,
+            recover_after_s: b.recover_after_s,
+            lookahead: b.lookahead,
+            established_tolerance: b.established_tolerance,
+            arrival_radius: b.arrival_radius,
+            waypoint_radius: b.waypoint_radius,
+        }
+        .validate()
+        .map_err(|e| match &e {
+            shoal_behavior::BehaviorError::Parameter { field, value, .. } => {
+                c.invalid(format!("behavior.{field}"), value, e.to_string())
+            }
+            _ => c.invalid("behavior", format!("{b:?}"), e.to_string()),
+        })?;
+        let recovery_threshold = c.positive("behavior.recovery_threshold", b.recovery_threshold)?;
+
+        let m = raw.comms;
+        let comms = CommsConfig {
+            period_s: 1.0 / c.positive("comms.rate_hz", m.rate_hz)?,
+            latency_s: c.non_negative("comms.latency_s", m.latency_s)?,
+            loss_probability: if (0.0..=1.0).contains(&m.loss_probability) {
+                m.loss_probability
+            } else {
+                return Err(c.invalid(
+                    "comms.loss_probability",
+                    m.loss_probability,
+                    "must be a probability in [0, 1]",
+                ));
+            },
+            range_m: match m.range_m {
+                Some(r) => Some(c.positive("comms.range_m", r)?),
+                None => None,
+            },
+        };
+
+        let current = match raw.current {
+            RawCurrent::None => Ok(Current::none()),
+            RawCurrent::Constant {
+                speed,
+                direction_deg,
+            } => Current::constant(speed, deg(direction_deg)),
+            RawCurrent::GaussMarkov {
+                speed,
+                direction_deg,
+                speed_min,
+                speed_max,
+                time_constant_s,
+                speed_sigma,
+                direction_sigma_deg,
+                direction_max_deviation_deg,
+            } => {
+                let mu = 1.0 / c.positive("current.time_constant_s", time_constant_s)?;
+                Current::gauss_markov(
+                    speed,
+                    deg(direction_deg),
+                    GaussMarkov {
+                        speed_mu: mu,
+                        speed_sigma,
+                        speed_min,
+                        speed_max,
+                        direction_mu: mu,
+                        direction_sigma: deg(direction_sigma_deg),
+                        direction_max_deviation: deg(direction_max_deviation_deg),
+                    },
+                )
+            }
+        }
+        .map_err(|e| c.invalid("current", format!("{:?}", raw.current), e.to_string()))?;
+
+        Ok(Self {
+            name: raw.name.clone(),
+            description: raw.description.clone(),
+            seed: raw.seed,
+            duration_s: raw.duration_s,
+            dt,
+            steps_per_decision,
+            steps_per_ping,
+            steps_per_record,
+            world,
+            vehicles,
+            model,
+            formation,
+            narrow,
+            goal,
+            sonar,
+            perception,
+            behavior,
+            recovery_threshold,
+            comms,
+            current,
+            trapped_after_s: raw.trapped_after_s,
+            raw,
+        })
+    }
+
+    /// The leader's spec.
+    pub fn leader(&self) -> &VehicleSpec {
+        &self.vehicles[0]
+    }
+
+    /// The formation of a kind the leader reports (the narrow one when it says inline and the
+    /// original is not inline; the original otherwise).
+    pub fn formation_of(&self, kind: Option<FormationKind>) -> &Formation {
+        match kind {
+            Some(k) if k == self.narrow.kind() && k != self.formation.kind() => &self.narrow,
+            _ => &self.formation,
+        }
+    }
+}
+
+fn generate_field(
+    c: &Checker<'_>,
+    field: &raw::RawField,
+    keep_clear: &[DVec2],
+    existing: &[Obstacle],
+) -> Result<Vec<Obstacle>, ScenarioError> {
+    let min = c.finite_point("world.field.min", field.min)?;
+    let max = c.finite_point("world.field.max", field.max)?;
+    if !(max.x > min.x && max.y > min.y) {
+        return Err(c.invalid(
+            "world.field.max",
+            format!("{max:?}"),
+            "must lie above and right of world.field.min",
+        ));
+    }
+    let (r_lo, r_hi) = field.radius;
+    c.positive("world.field.radius.0", r_lo)?;
+    if !(r_hi.is_finite() && r_hi >= r_lo) {
+        return Err(c.invalid(
+            "world.field.radius.1",
+            r_hi,
+            "must be finite and >= the minimum radius",
+        ));
+    }
+    c.non_negative("world.field.keep_clear", field.keep_clear)?;
+    c.non_negative("world.field.min_gap", field.min_gap)?;
+    if field.count > 100_000 {
+        return Err(c.invalid(
+            "world.field.count",
+            field.count,
+            "at most 100000 generated obstacles",
+        ));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(field.seed);
+    let mut placed: Vec<(DVec2, f64)> = Vec::with_capacity(field.count);
+    let mut attempts = 0usize;
+    while placed.len() < field.count {
+        attempts += 1;
+        if attempts > 1000 * field.count.max(1) {
+            return Err(c.invalid(
+                "world.field.count",
+                field.count,
+                format!(
+                    "only {} cylinders fit the box with these keep_clear and min_gap",
+                    placed.len()
+                ),
+            ));
+        }
+        let center = DVec2::new(
+            rng.random_range(min.x..max.x),
+            rng.random_range(min.y..max.y),
+        );
+        let radius = if r_hi > r_lo {
+            rng.random_range(r_lo..r_hi)
+        } else {
+            r_lo
+        };
+        let clear = keep_clear
+            .iter()
+            .all(|p| p.distance(center) >= radius + field.keep_clear)
+            && placed
+                .iter()
+                .all(|(q, r)| q.distance(center) >= r + radius + field.min_gap)
+            && existing
+                .iter()
+                .all(|o| o.distance_to_point(center) >= radius + field.min_gap);
+        if clear {
+            placed.push((center, radius));
+        }
+    }
+    placed
+        .into_iter()
+        .map(|(center, radius)| {
+            Obstacle::circle(center, radius)
+                .map_err(|e| c.invalid("world.field", format!("{center:?}"), e.to_string()))
+        })
+        .collect()
+}

@@ -1,0 +1,526 @@
+//! The tick loop (paper Fig. 8, once per vehicle): sense (sonar on the true world, other vehicles
+//! included) → perceive (hull memory) → pilot decides → comms → autopilot → vehicle dynamics,
+//! each at its own rate, in a fixed order, deterministic for a scenario and seed. Ground-truth
+//! contact is checked after every dynamics step. Observers see every tick; outputs and metrics
+//! are observers, not edits to the loop.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use shoal_behavior::formation::FormationKind;
+use shoal_behavior::{BehaviorKind, Command, Decision, Message, Observation, Pilot, PilotStatus};
+use shoal_geom::{DVec2, HullMemory, Pose, Scan, Sonar, VehicleHull};
+use shoal_vehicle::{
+    Autopilot, AutopilotGains, BodyVelocity, Current, Fossen3Dof, Kinematic, Vehicle, VehicleState,
+};
+
+use crate::comms::Comms;
+use crate::scenario::{Role, Scenario, VehicleModel};
+
+/// Why a simulation could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// One pilot per vehicle is needed.
+    #[error("{pilots} pilots for {vehicles} vehicles: one pilot per vehicle is needed")]
+    PilotCount {
+        /// Pilots given.
+        pilots: usize,
+        /// Vehicles in the scenario.
+        vehicles: usize,
+    },
+    /// A model or autopilot parameter was refused.
+    #[error("vehicle model: {0}")]
+    Vehicle(#[from] shoal_vehicle::ParamError),
+    /// The sonar configuration was refused.
+    #[error("sonar: {0}")]
+    Sonar(#[from] shoal_geom::SonarError),
+    /// The perception configuration was refused.
+    #[error("perception: {0}")]
+    Perception(#[from] shoal_geom::PerceptionError),
+}
+
+/// What a vehicle touched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Contact {
+    /// An obstacle, by index in the world.
+    Obstacle(usize),
+    /// Another vehicle, by id.
+    Vehicle(usize),
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Outcome {
+    /// Every vehicle reached its goal (followers: their slot at the leader's goal).
+    Reached {
+        /// When the last one arrived, s.
+        time_s: f64,
+    },
+    /// A vehicle touched an obstacle or another vehicle (ground truth); the run stops there.
+    Collision {
+        /// When, s.
+        time_s: f64,
+        /// Which vehicle.
+        vehicle: usize,
+        /// With what.
+        with: Contact,
+    },
+    /// A vehicle found no admissible heading for the scenario's `trapped_after_s`.
+    NoAdmissibleHeading {
+        /// When the run was ended, s.
+        time_s: f64,
+        /// Which vehicle.
+        vehicle: usize,
+    },
+    /// A baseline reported its own failure (local minimum, no path) for `trapped_after_s`.
+    Stuck {
+        /// When the run was ended, s.
+        time_s: f64,
+        /// Which vehicle.
+        vehicle: usize,
+        /// The pilot's name for the failure.
+        reason: &'static str,
+    },
+    /// The scenario's duration passed first.
+    Timeout {
+        /// The duration, s.
+        time_s: f64,
+    },
+}
+
+impl Outcome {
+    /// A short name for tables and JSON.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Reached { .. } => "reached",
+            Self::Collision { .. } => "collision",
+            Self::NoAdmissibleHeading { .. } => "no_admissible_heading",
+            Self::Stuck { .. } => "stuck",
+            Self::Timeout { .. } => "timeout",
+        }
+    }
+
+    /// When the run ended, s.
+    pub fn time_s(&self) -> f64 {
+        match *self {
+            Self::Reached { time_s }
+            | Self::Collision { time_s, .. }
+            | Self::NoAdmissibleHeading { time_s, .. }
+            | Self::Stuck { time_s, .. }
+            | Self::Timeout { time_s } => time_s,
+        }
+    }
+}
+
+/// One vehicle at one tick, as observers see it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleSample {
+    /// Its id (0 = leader).
+    pub id: usize,
+    /// Its role.
+    pub role: Role,
+    /// Its pose (ground truth).
+    pub pose: Pose,
+    /// Its body velocity (surge, sway, yaw rate).
+    pub nu: BodyVelocity,
+    /// The latest decision's behaviour.
+    pub behavior: BehaviorKind,
+    /// The latest decision's status.
+    pub status: PilotStatus,
+    /// The formation it believes is commanded.
+    pub formation: Option<FormationKind>,
+    /// The latest set-points.
+    pub setpoint: Command,
+    /// Ground-truth distance from its hull to the nearest obstacle, m (capped at the sonar
+    /// range).
+    pub clearance_m: f64,
+    /// Wall-clock time its latest decision took, ns (not deterministic; reported, never
+    /// used in the loop).
+    pub decide_ns: u64,
+}
+
+/// What an observer sees after each dynamics step (and once at t = 0).
+#[derive(Debug, Clone, Copy)]
+pub struct Tick<'a> {
+    /// Dynamics steps done.
+    pub step: u64,
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Whether this tick is on the recording rate.
+    pub on_record_rate: bool,
+    /// Whether decisions were made at the start of this tick.
+    pub decided: bool,
+    /// Every vehicle, by id.
+    pub vehicles: &'a [VehicleSample],
+}
+
+/// Receives every tick of a run: recorders, metrics, progress bars.
+pub trait Observer {
+    /// Called after every dynamics step, and once at t = 0.
+    fn on_tick(&mut self, tick: &Tick<'_>);
+
+    /// Called once when the run ends.
+    fn on_finish(&mut self, _outcome: &Outcome) {}
+}
+
+/// An observer that ignores everything.
+impl Observer for () {
+    fn on_tick(&mut self, _tick: &Tick<'_>) {}
+}
+
+struct Agent {
+    pilot: Box<dyn Pilot>,
+    vehicle: Box<dyn Vehicle>,
+    autopilot: Autopilot,
+    memory: HullMemory,
+    scan: Scan,
+    inbox: Vec<Message>,
+    outbox: Vec<Message>,
+    decision: Decision,
+    decide_ns: u64,
+    trapped_since_s: Option<f64>,
+}
+
+/// One run of a scenario with the given pilots.
+pub struct Simulation<'s> {
+    scenario: &'s Scenario,
+    sonar: Sonar,
+    agents: Vec<Agent>,
+    comms: Comms,
+    current: Current,
+    sonar_rng: ChaCha8Rng,
+    comms_rng: ChaCha8Rng,
+    current_rng: ChaCha8Rng,
+    samples: Vec<VehicleSample>,
+    hulls_buf: Vec<VehicleHull>,
+    positions_buf: Vec<DVec2>,
+    step: u64,
+    max_steps: u64,
+    hull_length: f64,
+    hull_radius: f64,
+    outcome: Option<Outcome>,
+}
+
+fn seeded(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
+}
+
+impl<'s> Simulation<'s> {
+    /// Sets up a run: one pilot per vehicle, in id order (leader first).
+    pub fn new(scenario: &'s Scenario, pilots: Vec<Box<dyn Pilot>>) -> Result<Self, SimError> {
+        if pilots.len() != scenario.vehicles.len() {
+            return Err(SimError::PilotCount {
+                pilots: pilots.len(),
+                vehicles: scenario.vehicles.len(),
+            });
+        }
+        let speed = scenario.behavior.leader_speed;
+        let mut agents = Vec::with_capacity(pilots.len());
+        for (spec, pilot) in scenario.vehicles.iter().zip(pilots) {
+            let initial = VehicleState::cruising(spec.start, speed);
+            let (vehicle, gains): (Box<dyn Vehicle>, AutopilotGains) = match scenario.model {
+                VehicleModel::Remus100(params) => (
+                    Box::new(Fossen3Dof::new(params, initial)?),
+                    AutopilotGains::remus100(),
+                ),
+                VehicleModel::Kinematic(params) => (
+                    Box::new(Kinematic::new(params, initial)?),
+                    AutopilotGains::kinematic(),
+                ),
+            };
+            agents.push(Agent {
+                pilot,
+                vehicle,
+                autopilot: Autopilot::new(gains)?,
+                memory: HullMemory::new(scenario.perception)?,
+                scan: Scan::default(),
+                inbox: Vec::new(),
+                outbox: Vec::new(),
+                decision: Decision {
+                    command: Command {
+                        speed,
+                        heading: spec.start.heading,
+                    },
+                    behavior: BehaviorKind::MoveToGoal,
+                    status: PilotStatus::Underway,
+                    formation: None,
+                },
+                decide_ns: 0,
+                trapped_since_s: None,
+            });
+        }
+        let hull = scenario.model.hull();
+        let dt = scenario.dt.seconds();
+        Ok(Self {
+            sonar: Sonar::new(scenario.sonar)?,
+            comms: Comms::new(scenario.comms, agents.len()),
+            current: scenario.current,
+            sonar_rng: seeded(scenario.seed, 1),
+            comms_rng: seeded(scenario.seed, 2),
+            current_rng: seeded(scenario.seed, 3),
+            samples: Vec::with_capacity(agents.len()),
+            hulls_buf: Vec::with_capacity(agents.len()),
+            positions_buf: Vec::with_capacity(agents.len()),
+            step: 0,
+            max_steps: (scenario.duration_s / dt).ceil() as u64,
+            hull_length: hull.length,
+            hull_radius: hull.radius(),
+            outcome: None,
+            agents,
+            scenario,
+        })
+    }
+
+    /// Simulation time now, s.
+    pub fn time_s(&self) -> f64 {
+        self.step as f64 * self.scenario.dt.seconds()
+    }
+
+    /// Runs to the end, telling `observer` every tick.
+    pub fn run(&mut self, observer: &mut dyn Observer) -> Outcome {
+        loop {
+            if let Some(outcome) = self.advance(observer) {
+                observer.on_finish(&outcome);
+                return outcome;
+            }
+        }
+    }
+
+    /// One dynamics step (with the sensing and decisions due at its start). Returns the outcome
+    /// when the run has ended.
+    pub fn advance(&mut self, observer: &mut dyn Observer) -> Option<Outcome> {
+        if let Some(outcome) = self.outcome {
+            return Some(outcome);
+        }
+        let s = self.scenario;
+        let t = self.time_s();
+        let sense = self.step.is_multiple_of(s.steps_per_ping as u64);
+        let decide = self.step.is_multiple_of(s.steps_per_decision as u64);
+        if sense {
+            self.sense(t);
+        }
+        if decide {
+            self.decide(t);
+        }
+        if self.step == 0 {
+            self.observe(observer, t, true, decide);
+        }
+        let dt = s.dt;
+        self.current.step(&mut self.current_rng, dt);
+        let current = self.current.velocity();
+        for agent in &mut self.agents {
+            let cmd = agent.autopilot.update(
+                agent.decision.command.speed,
+                agent.decision.command.heading,
+                agent.vehicle.state(),
+                dt,
+            );
+            agent.vehicle.step(&cmd, current, dt);
+        }
+        self.step += 1;
+        let t = self.time_s();
+        self.observe(
+            observer,
+            t,
+            self.step.is_multiple_of(s.steps_per_record as u64),
+            decide,
+        );
+        self.outcome = self.check_outcome(t);
+        self.outcome
+    }
+
+    fn sense(&mut self, t: f64) {
+        for i in 0..self.agents.len() {
+            self.hulls_buf.clear();
+            for (j, other) in self.agents.iter().enumerate() {
+                if j != i {
+                    self.hulls_buf.push(VehicleHull::at(
+                        &other.vehicle.pose(),
+                        self.hull_length,
+                        self.hull_radius,
+                    ));
+                }
+            }
+            let agent = &mut self.agents[i];
+            let pose = agent.vehicle.pose();
+            self.sonar.scan_into(
+                &self.scenario.world,
+                &self.hulls_buf,
+                &pose,
+                &mut self.sonar_rng,
+                &mut agent.scan,
+            );
+            agent.memory.update(t, &agent.scan);
+        }
+    }
+
+    fn decide(&mut self, t: f64) {
+        self.positions_buf.clear();
+        self.positions_buf
+            .extend(self.agents.iter().map(|a| a.vehicle.pose().position));
+        for id in 0..self.agents.len() {
+            let agent = &mut self.agents[id];
+            self.comms.deliver(t, id, &mut agent.inbox);
+            let state = *agent.vehicle.state();
+            let observation = Observation {
+                time_s: t,
+                pose: state.pose,
+                speed: state.nu.u,
+                scan: &agent.scan,
+                hulls: agent.memory.hulls(),
+                inbox: &agent.inbox,
+            };
+            let started = std::time::Instant::now();
+            agent.decision = agent.pilot.decide(&observation, &mut agent.outbox);
+            agent.decide_ns = started.elapsed().as_nanos() as u64;
+            self.comms.send(
+                t,
+                &mut agent.outbox,
+                &self.positions_buf,
+                &mut self.comms_rng,
+            );
+            let blocked = matches!(
+                agent.decision.status,
+                PilotStatus::NoAdmissibleHeading | PilotStatus::Stuck(_)
+            );
+            agent.trapped_since_s = if blocked {
+                agent.trapped_since_s.or(Some(t))
+            } else {
+                None
+            };
+        }
+    }
+
+    fn observe(
+        &mut self,
+        observer: &mut dyn Observer,
+        t: f64,
+        on_record_rate: bool,
+        decided: bool,
+    ) {
+        let range = self.scenario.sonar.max_range;
+        self.samples.clear();
+        for (spec, agent) in self.scenario.vehicles.iter().zip(&self.agents) {
+            let state = agent.vehicle.state();
+            let hull = VehicleHull::at(&state.pose, self.hull_length, self.hull_radius);
+            let clearance = [hull.stern, (hull.stern + hull.bow) * 0.5, hull.bow]
+                .iter()
+                .filter_map(|p| self.scenario.world.nearest(*p, range + self.hull_length))
+                .map(|(_, d)| d)
+                .fold(range + self.hull_length, f64::min)
+                - self.hull_radius;
+            self.samples.push(VehicleSample {
+                id: spec.id,
+                role: spec.role,
+                pose: state.pose,
+                nu: state.nu,
+                behavior: agent.decision.behavior,
+                status: agent.decision.status,
+                formation: agent.decision.formation,
+                setpoint: agent.decision.command,
+                clearance_m: clearance.min(range),
+                decide_ns: agent.decide_ns,
+            });
+        }
+        observer.on_tick(&Tick {
+            step: self.step,
+            time_s: t,
+            on_record_rate,
+            decided,
+            vehicles: &self.samples,
+        });
+    }
+
+    fn check_outcome(&self, t: f64) -> Option<Outcome> {
+        let world = &self.scenario.world;
+        for (i, agent) in self.agents.iter().enumerate() {
+            let hull = VehicleHull::at(&agent.vehicle.pose(), self.hull_length, self.hull_radius);
+            for p in [hull.stern, (hull.stern + hull.bow) * 0.5, hull.bow] {
+                if let Some((id, d)) = world.nearest(p, self.hull_radius)
+                    && d <= self.hull_radius
+                {
+                    return Some(Outcome::Collision {
+                        time_s: t,
+                        vehicle: i,
+                        with: Contact::Obstacle(id),
+                    });
+                }
+            }
+            for (j, other) in self.agents.iter().enumerate().skip(i + 1) {
+                let h2 = VehicleHull::at(&other.vehicle.pose(), self.hull_length, self.hull_radius);
+                if segment_distance(hull.stern, hull.bow, h2.stern, h2.bow)
+                    <= 2.0 * self.hull_radius
+                {
+                    return Some(Outcome::Collision {
+                        time_s: t,
+                        vehicle: i,
+                        with: Contact::Vehicle(j),
+                    });
+                }
+            }
+        }
+        let trapped_after = self.scenario.trapped_after_s;
+        for (i, agent) in self.agents.iter().enumerate() {
+            if let Some(since) = agent.trapped_since_s
+                && t - since >= trapped_after
+            {
+                return Some(match agent.decision.status {
+                    PilotStatus::Stuck(reason) => Outcome::Stuck {
+                        time_s: t,
+                        vehicle: i,
+                        reason,
+                    },
+                    _ => Outcome::NoAdmissibleHeading {
+                        time_s: t,
+                        vehicle: i,
+                    },
+                });
+            }
+        }
+        if self
+            .agents
+            .iter()
+            .all(|a| a.decision.status == PilotStatus::Arrived)
+        {
+            return Some(Outcome::Reached { time_s: t });
+        }
+        if self.step >= self.max_steps {
+            return Some(Outcome::Timeout { time_s: t });
+        }
+        None
+    }
+
+    /// Messages offered to the link and how many of them were lost.
+    pub fn comms_counts(&self) -> (u64, u64) {
+        (self.comms.sent(), self.comms.lost())
+    }
+}
+
+/// Minimum distance between segments ab and cd.
+fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
+    let point_segment = |p: DVec2, s0: DVec2, s1: DVec2| {
+        let seg = s1 - s0;
+        let len2 = seg.length_squared();
+        let t = if len2 > 0.0 {
+            ((p - s0).dot(seg) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (s0 + seg * t).distance(p)
+    };
+    let cross = |o: DVec2, p: DVec2, q: DVec2| (p - o).perp_dot(q - o);
+    let (d1, d2, d3, d4) = (
+        cross(c, d, a),
+        cross(c, d, b),
+        cross(a, b, c),
+        cross(a, b, d),
+    );
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return 0.0;
+    }
+    point_segment(a, c, d)
+        .min(point_segment(b, c, d))
+        .min(point_segment(c, a, b))
+        .min(point_segment(d, a, b))
+}
