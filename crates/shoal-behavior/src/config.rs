@@ -53,9 +53,12 @@ pub struct BehaviorParams {
     /// A follower avoids when the range along its target (or current) heading is below this, m
     /// (typical 20).
     pub follower_avoid_range: f64,
-    /// D_min: the follower-to-obstacle safety distance, m (typical 10). Also the half-width of
-    /// every vehicle's clearance corridor.
+    /// D_min: the follower-to-obstacle safety distance, m (typical 10). With the margin below it
+    /// is the half-width of every vehicle's clearance corridor.
     pub obstacle_safety: f64,
+    /// Added to D_min for the clearance corridor, m (typical 1): it absorbs the hull's own size,
+    /// the time between decisions and the turning circle, so the hull itself keeps D_min.
+    pub clearance_margin: f64,
     /// d_min: the minimum distance between vehicles, m (typical 10).
     pub vehicle_spacing: f64,
     /// The leader's safety distance in the inline formation, m (10 in the paper).
@@ -92,6 +95,7 @@ impl Default for BehaviorParams {
             leader_avoid_range: 30.0,
             follower_avoid_range: 20.0,
             obstacle_safety: 10.0,
+            clearance_margin: 1.0,
             vehicle_spacing: 10.0,
             inline_safety: 10.0,
             recover_after_s: 40.0,
@@ -108,6 +112,11 @@ impl BehaviorParams {
     /// "D_min = d_min + 2 d_min", read as in DESIGN.md §3.3), so the followers beside it fit.
     pub fn leader_safety(&self) -> f64 {
         self.obstacle_safety + 2.0 * self.vehicle_spacing
+    }
+
+    /// Half-width of every vehicle's clearance corridor: D_min plus the margin, m.
+    pub fn corridor_half_width(&self) -> f64 {
+        self.obstacle_safety + self.clearance_margin
     }
 
     /// Checks every field.
@@ -139,6 +148,7 @@ impl BehaviorParams {
             ("speed_gain", self.speed_gain),
             ("recover_after_s", self.recover_after_s),
             ("lookahead", self.lookahead),
+            ("clearance_margin", self.clearance_margin),
         ];
         for (field, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {

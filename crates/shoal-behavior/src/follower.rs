@@ -214,7 +214,7 @@ impl Pilot for FollowerPilot {
         self.others.push(leader.position);
         self.roster.positions(now, self.setup.id, &mut self.others);
         let max_range = observation.scan.max_range.max(1.0);
-        let half_width = self.params.obstacle_safety;
+        let half_width = self.params.corridor_half_width();
         self.view.update(
             observation.scan,
             observation.hulls,

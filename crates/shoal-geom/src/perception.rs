@@ -149,8 +149,8 @@ impl HullMemory {
 
     /// Folds a new scan made at time `now_s` into the memory:
     /// 1. hulls not seen for longer than the memory time are forgotten;
-    /// 2. a remembered hull the sonar now sees through (its vertices in the fan, every beam toward
-    ///    them reaching farther than them) is forgotten: it was a moving body or a false return;
+    /// 2. a remembered hull the sonar now sees through (a vertex in the fan with the beams toward
+    ///    it reaching well beyond it) is forgotten: it was a moving body or a false return;
     /// 3. each fresh cluster hull is merged into the remembered hulls within the merge distance,
     ///    or remembered as a new obstacle.
     pub fn update(&mut self, now_s: f64, scan: &Scan) {
@@ -184,33 +184,38 @@ impl HullMemory {
     }
 }
 
-/// Whether the scan looked past every vertex of the hull that lies in its fan and range.
+/// Whether the scan looked clean through one of the hull's vertices: the beam toward it and both
+/// its neighbours reach more than `tolerance` beyond it. Every vertex of a hull is a return, a
+/// point on a surface, so a static obstacle's vertex can be hidden behind its own front face but
+/// never seen through; one that is was a moving body (another vehicle) or a false return. Asking
+/// the neighbours too keeps a vertex on an obstacle's silhouette, where the nearest beam may just
+/// miss, from counting.
 fn seen_through(scan: &Scan, hull: &Hull, tolerance: f64) -> bool {
     let Some(layout) = scan.layout() else {
         return false;
     };
     let beams = scan.beam_ranges.len();
-    if beams == 0 {
+    if beams < 3 {
         return false;
     }
     let beam_width = layout.opening() / beams as f64;
-    let mut visible = 0;
-    for v in hull.vertices() {
+    hull.vertices().iter().any(|v| {
         let offset = *v - scan.pose.position;
         let dist = offset.length();
         if dist >= scan.max_range - tolerance {
-            continue;
+            return false;
         }
         let bearing = crate::math::angle_diff(crate::math::heading_of(offset), scan.pose.heading);
         let from_port = 0.5 * layout.opening() - bearing;
         if !(0.0..layout.opening()).contains(&from_port) {
-            continue;
-        }
-        let k = ((from_port / beam_width) as usize).min(beams - 1);
-        if scan.beam_ranges[k] <= dist + tolerance {
             return false;
         }
-        visible += 1;
-    }
-    visible > 0
+        let k = ((from_port / beam_width) as usize).min(beams - 1);
+        if k == 0 || k == beams - 1 {
+            return false;
+        }
+        scan.beam_ranges[k - 1..=k + 1]
+            .iter()
+            .all(|&r| r > dist + tolerance)
+    })
 }

@@ -14,8 +14,13 @@ use shoal_geom::{DVec2, Pose, SectorLayout, angle_diff, heading_of, heading_vect
 fn travel_to_contact(origin: DVec2, dir: DVec2, half_width: f64, point: DVec2) -> Option<f64> {
     let offset = point - origin;
     let along = offset.dot(dir);
-    if along <= 0.0 && offset.length_squared() > half_width * half_width {
+    if along <= 0.0 {
+        // Behind or abeam: moving along `dir` never brings the point closer.
         return None;
+    }
+    if offset.length_squared() <= half_width * half_width {
+        // Already inside the corridor's reach: any step that closes on it is a step too far.
+        return Some(0.0);
     }
     let across = offset.perp_dot(dir);
     let reach2 = half_width * half_width - across * across;
@@ -63,27 +68,32 @@ pub fn corridor_ranges(
         if dist - half_width >= max_range {
             continue;
         }
-        let (first, last) = if dist <= half_width {
-            (0, n - 1)
-        } else {
-            let bearing = angle_diff(heading_of(offset), pose.heading);
-            let spread = (half_width / dist).asin() + 1e-12;
-            // Sector i's heading is h - w (i + 1/2).
-            let lo = ((half_opening - (bearing + spread)) / width - 0.5).ceil();
-            let hi = ((half_opening - (bearing - spread)) / width - 0.5).floor();
-            if hi < 0.0 || lo > (n - 1) as f64 {
-                // A full-circle fan wraps: fall back to checking every sector.
-                if layout.opening() < std::f64::consts::TAU - 1e-9 {
-                    continue;
+        if dist <= half_width {
+            for (i, range) in out.iter_mut().enumerate() {
+                if let Some(d) = travel_to_contact(pose.position, dirs(i), half_width, p) {
+                    *range = range.min(d);
                 }
-                (0, n - 1)
-            } else {
-                (lo.max(0.0) as usize, (hi as usize).min(n - 1))
             }
-        };
-        for (i, range) in out.iter_mut().enumerate().take(last + 1).skip(first) {
-            if let Some(d) = travel_to_contact(pose.position, dirs(i), half_width, p) {
-                *range = range.min(d);
+            continue;
+        }
+        let bearing = angle_diff(heading_of(offset), pose.heading);
+        let spread = (half_width / dist).asin() + 1e-12;
+        // The interval may straddle the seam at +-pi: try it at each of its three images.
+        for shift in [-std::f64::consts::TAU, 0.0, std::f64::consts::TAU] {
+            // Sector i's heading is h - w (i + 1/2).
+            let lo = ((half_opening - (bearing + shift + spread)) / width - 0.5)
+                .ceil()
+                .max(0.0);
+            let hi = ((half_opening - (bearing + shift - spread)) / width - 0.5)
+                .floor()
+                .min((n - 1) as f64);
+            if lo > hi {
+                continue;
+            }
+            for i in lo as usize..=hi as usize {
+                if let Some(d) = travel_to_contact(pose.position, dirs(i), half_width, p) {
+                    out[i] = out[i].min(d);
+                }
             }
         }
     }

@@ -145,3 +145,52 @@ fn a_far_oblique_wall_stays_one_obstacle() {
     };
     assert!(cluster_hulls(&scan, &fixed).len() > 1);
 }
+
+#[test]
+fn a_moving_body_does_not_leave_a_trail() {
+    // A vehicle crossing 20 m ahead: each ping's returns would merge into the last one's hull if
+    // the part of it the sonar now sees through were kept.
+    let s = sonar();
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    for k in 0..20 {
+        let t = k as f64 * 0.5;
+        let other = VehicleHull::at(
+            &Pose::new(DVec2::new(20.0, -10.0 + 0.75 * k as f64), 1.57),
+            1.6,
+            0.2,
+        );
+        memory.update(
+            t,
+            &s.scan(&World::default(), &[other], &Pose::default(), &mut rng),
+        );
+        for h in memory.hulls() {
+            let extent = h
+                .vertices()
+                .iter()
+                .map(|v| v.distance(h.centroid()))
+                .fold(0.0, f64::max);
+            assert!(
+                extent < 2.5,
+                "a hull of {extent} m around {:?} at t = {t}",
+                h.centroid()
+            );
+        }
+    }
+}
+
+#[test]
+fn a_static_obstacle_stays_remembered_while_passing_it() {
+    // Driving past a cylinder: it must stay in memory (not be seen through) all along.
+    let world = World::new(vec![Obstacle::circle(DVec2::new(30.0, 12.0), 5.0).unwrap()]);
+    let s = sonar();
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    for k in 0..80 {
+        let pose = Pose::new(DVec2::new(k as f64 * 0.75, 0.0), 0.0);
+        memory.update(k as f64 * 0.5, &s.scan(&world, &[], &pose, &mut rng));
+        if k > 0 {
+            assert_eq!(memory.hulls().len(), 1, "at x = {}", pose.position.x);
+        }
+    }
+}

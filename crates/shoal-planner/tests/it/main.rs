@@ -1,3 +1,4 @@
 //! Integration tests of shoal-planner.
 
+mod corridor;
 mod sector;

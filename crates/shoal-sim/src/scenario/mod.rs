@@ -506,6 +506,7 @@ impl Scenario {
             leader_avoid_range: b.leader_avoid_range,
             follower_avoid_range: b.follower_avoid_range,
             obstacle_safety: b.obstacle_safety,
+            clearance_margin: b.clearance_margin,
             vehicle_spacing: b.vehicle_spacing,
             inline_safety: b.inline_safety,
             recover_after_s: b.recover_after_s,

@@ -1,1 +1,3 @@
 //! Integration tests of shoal-sim.
+
+mod scenarios;
