@@ -4,6 +4,7 @@
 mod apf;
 mod config;
 mod formation;
+mod group;
 mod rrt;
 mod split;
 
