@@ -9,8 +9,9 @@ use shoal_planner::{corridor_range, corridor_ranges};
 /// vehicle, m: half a hull length plus what a few seconds of dead reckoning can be off by.
 pub const VEHICLE_MASK_RADIUS: f64 = 4.0;
 
-/// Spacing of the points sampled along a hull's edges, m.
-const EDGE_SAMPLE_SPACING: f64 = 1.0;
+/// Spacing of the points sampled along a hull's edges, m. A clearance disc of radius R can dip
+/// between two samples by R - sqrt(R^2 - (s/2)^2): 4.5 cm for s = 2 m and R = 11 m.
+const EDGE_SAMPLE_SPACING: f64 = 2.0;
 
 /// The obstacles a pilot plans around, rebuilt every decision (buffers are reused).
 #[derive(Debug, Clone, Default)]

@@ -184,7 +184,10 @@ impl Hull {
         })
     }
 
-    /// The convex hull of this hull and another one (merging two sightings of one obstacle).
+    /// The convex hull of this hull and another one (merging two sightings of one obstacle),
+    /// simplified: vertices closer than [`Hull::SIMPLIFY_TOLERANCE`] to the chord of their
+    /// neighbours are dropped, so a hull seen a thousand times keeps tens of vertices, not
+    /// thousands. Every vertex of both inputs stays within that tolerance of the result.
     pub fn merged(&self, other: &Hull) -> Hull {
         let points: Vec<DVec2> = self
             .vertices
@@ -192,7 +195,44 @@ impl Hull {
             .chain(&other.vertices)
             .copied()
             .collect();
-        Hull::from_points(&points).unwrap_or_else(|| self.clone())
+        let Some(hull) = Hull::from_points(&points) else {
+            return self.clone();
+        };
+        hull.simplified(Self::SIMPLIFY_TOLERANCE)
+    }
+
+    /// How far inside a merged hull a remembered return may end up, m.
+    pub const SIMPLIFY_TOLERANCE: f64 = 0.2;
+
+    /// Drops, one at a time, the vertex nearest the chord of its two neighbours while that
+    /// distance is below `tolerance` (never below three vertices).
+    fn simplified(self, tolerance: f64) -> Hull {
+        if self.vertices.len() <= 3 {
+            return self;
+        }
+        let mut v = self.vertices;
+        let sag = |v: &[DVec2], i: usize| {
+            let n = v.len();
+            let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+            let chord = b - a;
+            let len = chord.length();
+            if len == 0.0 {
+                p.distance(a)
+            } else {
+                (p - a).perp_dot(chord).abs() / len
+            }
+        };
+        while v.len() > 3 {
+            let (i, d) = (0..v.len())
+                .map(|i| (i, sag(&v, i)))
+                .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b });
+            if d >= tolerance {
+                break;
+            }
+            v.remove(i);
+        }
+        Hull::from_points(&v)
+            .unwrap_or_else(|| Hull::from_points(&v[..1]).expect("one finite point"))
     }
 }
 

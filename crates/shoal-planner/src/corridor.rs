@@ -61,6 +61,9 @@ pub fn corridor_ranges(
     out.resize(n, max_range);
     let width = layout.sector_width();
     let half_opening = 0.5 * layout.opening();
+    // Sector i + 1's heading is sector i's turned by -width: step the unit vector by one complex
+    // multiplication instead of a sin/cos per sector.
+    let step = heading_vector(-width);
     let dirs = |i: usize| heading_vector(pose.heading + layout.sector_bearing(i));
     for &p in points {
         let offset = p - pose.position;
@@ -69,10 +72,12 @@ pub fn corridor_ranges(
             continue;
         }
         if dist <= half_width {
-            for (i, range) in out.iter_mut().enumerate() {
-                if let Some(d) = travel_to_contact(pose.position, dirs(i), half_width, p) {
+            let mut dir = dirs(0);
+            for range in out.iter_mut() {
+                if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
                     *range = range.min(d);
                 }
+                dir = step.rotate(dir);
             }
             continue;
         }
@@ -90,10 +95,12 @@ pub fn corridor_ranges(
             if lo > hi {
                 continue;
             }
-            for i in lo as usize..=hi as usize {
-                if let Some(d) = travel_to_contact(pose.position, dirs(i), half_width, p) {
-                    out[i] = out[i].min(d);
+            let mut dir = dirs(lo as usize);
+            for range in &mut out[lo as usize..=hi as usize] {
+                if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
+                    *range = range.min(d);
                 }
+                dir = step.rotate(dir);
             }
         }
     }

@@ -9,6 +9,9 @@ pub mod record;
 pub mod scenario;
 pub mod sim;
 
+pub use shoal_behavior;
+pub use shoal_geom;
+
 pub use metrics::{Metrics, SwitchRecord, VehicleMetrics};
 pub use record::{FormationSwitch, Frame, Recorder, Recording, VehicleTrack};
 pub use scenario::{Role, Scenario, ScenarioError, VehicleModel, VehicleSpec};

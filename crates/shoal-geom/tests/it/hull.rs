@@ -115,3 +115,31 @@ fn heading_through_a_gap_passes_between() {
         &stbd
     ));
 }
+
+proptest! {
+    #[test]
+    fn merging_keeps_every_vertex_within_tolerance(a in points(), b in points()) {
+        let (ha, hb) = (Hull::from_points(&a).unwrap(), Hull::from_points(&b).unwrap());
+        let m = ha.merged(&hb);
+        for v in ha.vertices().iter().chain(hb.vertices()) {
+            prop_assert!(m.distance_to_point(*v) <= Hull::SIMPLIFY_TOLERANCE + 1e-9);
+        }
+    }
+}
+
+#[test]
+fn a_circle_seen_many_times_keeps_few_vertices() {
+    let mut hull = Hull::from_points(&[DVec2::new(10.0, 0.0)]).unwrap();
+    for k in 0..2000 {
+        let a = k as f64 * 0.0137;
+        let sighting = Hull::from_points(&[
+            DVec2::from_angle(a) * 10.0,
+            DVec2::from_angle(a + 0.01) * 10.0,
+        ])
+        .unwrap();
+        hull = hull.merged(&sighting);
+    }
+    // Sagitta 0.2 m on a 10 m circle: about 16 vertices around.
+    assert!(hull.vertices().len() <= 24, "{}", hull.vertices().len());
+    assert!(hull.vertices().len() >= 12, "{}", hull.vertices().len());
+}
