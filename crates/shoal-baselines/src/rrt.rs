@@ -515,7 +515,10 @@ impl Pilot for RrtPilot {
                 &self.params.planner,
                 &mut self.rng,
             ) {
-                Ok(path) => {
+                Ok(mut path) => {
+                    if path.len() < 2 {
+                        path.insert(0, position);
+                    }
                     self.path = path;
                     self.next = 1;
                     self.plans += 1;
@@ -539,7 +542,7 @@ impl Pilot for RrtPilot {
                 break;
             }
         }
-        let waypoint = self.path[self.next];
+        let waypoint = self.path.get(self.next).copied().unwrap_or(self.setup.goal);
         let heading = if waypoint.distance(position) > 1e-9 {
             heading_of(waypoint - position)
         } else {

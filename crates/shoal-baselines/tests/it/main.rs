@@ -5,6 +5,7 @@ mod apf;
 mod config;
 mod formation;
 mod group;
+mod robust;
 mod rrt;
 mod split;
 
