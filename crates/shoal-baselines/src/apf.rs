@@ -270,6 +270,16 @@ pub struct SingleSetup {
     pub goal: DVec2,
 }
 
+impl From<&shoal_behavior::LeaderSetup> for SingleSetup {
+    /// A single-vehicle run of a leader's scenario: same id, same goal.
+    fn from(leader: &shoal_behavior::LeaderSetup) -> Self {
+        Self {
+            id: leader.id,
+            goal: leader.goal,
+        }
+    }
+}
+
 impl SingleSetup {
     pub(crate) fn validate(self) -> Result<Self, BaselineError> {
         finite_point("goal", self.goal)?;
