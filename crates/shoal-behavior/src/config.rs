@@ -44,6 +44,9 @@ pub struct BehaviorParams {
     pub leader_speed: f64,
     /// Slowest a follower is commanded while underway, m/s (typical 0.5; never reverse).
     pub min_speed: f64,
+    /// Slowest a follower is commanded while avoiding an obstacle, m/s (typical 1.0): turning
+    /// away takes way on.
+    pub avoid_min_speed: f64,
     /// Fastest a follower is commanded, m/s (typical 2.5, the REMUS 100's top speed).
     pub max_speed: f64,
     /// epsilon: speed gain on the distance to the target, 1/s (typical 0.05).
@@ -86,13 +89,14 @@ impl Default for BehaviorParams {
                 sectors: 64,
                 alpha: 1.0,
                 beta: 1.0,
-                risk_distance: 30.0,
+                risk_distance: 45.0,
             },
             leader_speed: 1.5,
             min_speed: 0.5,
+            avoid_min_speed: 1.0,
             max_speed: 2.5,
             speed_gain: 0.05,
-            leader_avoid_range: 30.0,
+            leader_avoid_range: 45.0,
             follower_avoid_range: 20.0,
             obstacle_safety: 10.0,
             clearance_margin: 1.0,
@@ -125,6 +129,7 @@ impl BehaviorParams {
         let positive = [
             ("leader_speed", self.leader_speed),
             ("max_speed", self.max_speed),
+            ("avoid_min_speed", self.avoid_min_speed),
             ("leader_avoid_range", self.leader_avoid_range),
             ("follower_avoid_range", self.follower_avoid_range),
             ("obstacle_safety", self.obstacle_safety),
@@ -163,6 +168,13 @@ impl BehaviorParams {
             return Err(BehaviorError::Parameter {
                 field: "min_speed",
                 value: self.min_speed,
+                expected: "no more than max_speed",
+            });
+        }
+        if self.avoid_min_speed > self.max_speed {
+            return Err(BehaviorError::Parameter {
+                field: "avoid_min_speed",
+                value: self.avoid_min_speed,
                 expected: "no more than max_speed",
             });
         }

@@ -250,9 +250,18 @@ impl Pilot for FollowerPilot {
         let track_speed = self
             .params
             .clamp_speed(leader_speed + self.params.speed_gain * along);
-        let ahead = to_target.dot(heading_vector(pose.heading)) > 0.0;
+        // "Ahead or behind" is judged along the formation's direction of travel (the leader's
+        // heading): the slot is behind when the follower is ahead of it.
+        let ahead = along > 0.0;
+        // Keeping only makes sense while the follower sails roughly with the formation; turned
+        // away from it, holding heading would carry it off, so it steers back instead.
+        let aligned = (pose.heading - leader.heading).cos() > 0.0;
         let range = |view: &ObstacleView, heading: f64| {
             view.range_along(pose.position, heading, half_width, max_range)
+        };
+        let toward_slot = Command {
+            speed: track_speed,
+            heading: target_heading,
         };
 
         let mut status = PilotStatus::Underway;
@@ -261,45 +270,16 @@ impl Pilot for FollowerPilot {
             if formation.kind() == FormationKind::Inline && self.established {
                 match self.follow(&pose, &leader, slot.distance, leader_speed) {
                     Some(command) => (command, BehaviorKind::Follow),
-                    None => (
-                        Command {
-                            speed: track_speed,
-                            heading: target_heading,
-                        },
-                        BehaviorKind::MoveToGoal,
-                    ),
+                    None => (toward_slot, BehaviorKind::MoveToGoal),
                 }
             } else if self.reforming && range(&self.view, heading_of(to_target)) >= rho {
-                (
-                    Command {
-                        speed: track_speed,
-                        heading: target_heading,
-                    },
-                    BehaviorKind::Reform,
-                )
-            } else if ahead {
-                if range(&self.view, target_heading)
-                    < self
-                        .params
-                        .follower_avoid_range
-                        .min(rho + self.params.lookahead)
-                {
+                (toward_slot, BehaviorKind::Reform)
+            } else if ahead || !aligned {
+                if range(&self.view, target_heading) < self.params.follower_avoid_range {
                     avoid_toward = Some(target_heading);
-                    (
-                        Command {
-                            speed: track_speed,
-                            heading: target_heading,
-                        },
-                        BehaviorKind::AvoidObstacle,
-                    )
+                    (toward_slot, BehaviorKind::AvoidObstacle)
                 } else {
-                    (
-                        Command {
-                            speed: track_speed,
-                            heading: target_heading,
-                        },
-                        BehaviorKind::MoveToGoal,
-                    )
+                    (toward_slot, BehaviorKind::MoveToGoal)
                 }
             } else if range(&self.view, pose.heading) < self.params.follower_avoid_range {
                 avoid_toward = Some(pose.heading);
@@ -335,37 +315,50 @@ impl Pilot for FollowerPilot {
             match self.planner.plan(&request) {
                 Ok(choice) => {
                     command.heading = choice.heading;
-                    // The target on the leader's circle sets how far there is to go along the
-                    // decision heading, hence the speed.
-                    if let Ok(t) = avoidance_target(
+                    // The target on the leader's circle lies along the decision heading; how far
+                    // away it is sets the speed. Steering needs way on, hence the floor.
+                    let to_go = avoidance_target(
                         leader.position,
                         pose.position,
                         choice.heading,
                         slot.distance,
-                    ) && t.along > 0.0
-                    {
-                        command.heading = heading_of(t.point - pose.position);
-                        command.speed = self
-                            .params
-                            .clamp_speed(leader_speed + self.params.speed_gain * t.along);
-                    }
+                    )
+                    .map_or(along, |t| if t.along > 0.0 { t.along } else { along });
+                    command.speed = self
+                        .params
+                        .clamp_speed(leader_speed + self.params.speed_gain * to_go)
+                        .max(self.params.avoid_min_speed);
                 }
                 Err(_) => {
                     command = Command {
-                        speed: self.params.min_speed,
+                        speed: self.params.avoid_min_speed,
                         heading: most_open(self.planner.sector_terms(), pose.heading),
                     };
                     status = PilotStatus::NoAdmissibleHeading;
                 }
             }
         }
-        command = keep_apart(
+        // Keep apart from the other vehicles, but never by turning toward an obstacle: if the
+        // separated heading has less room than the chosen one, keep the heading and take only
+        // the slower speed.
+        let separated = keep_apart(
             pose.position,
             command,
             &self.others,
             self.params.vehicle_spacing,
             self.params.max_speed,
         );
+        command = if separated.heading == command.heading
+            || range(&self.view, separated.heading)
+                >= range(&self.view, command.heading).min(self.params.follower_avoid_range)
+        {
+            separated
+        } else {
+            Command {
+                speed: separated.speed.min(command.speed),
+                heading: command.heading,
+            }
+        };
         Decision {
             command,
             behavior,

@@ -501,6 +501,7 @@ impl Scenario {
             },
             leader_speed: b.leader_speed,
             min_speed: b.min_speed,
+            avoid_min_speed: b.avoid_min_speed,
             max_speed: b.max_speed,
             speed_gain: b.speed_gain,
             leader_avoid_range: b.leader_avoid_range,
