@@ -1,1 +1,7 @@
-//! Integration tests of shoal-report.
+//! Integration tests of shoal-report: figures and tables from genuine short runs and from
+//! hand-made recordings.
+
+mod deviation;
+mod scene;
+mod support;
+mod tables;

@@ -1,0 +1,190 @@
+//! The scene and comparison figures.
+
+use shoal_report::{SceneOptions, comparison_svg, scene_svg};
+
+use crate::support::{assert_well_formed, count, group, single, texts};
+
+/// Polylines with at least `min_points` points drawn in `color` (plotters writes `#RRGGBB`).
+fn long_polylines(svg: &str, color: &str, min_points: usize) -> usize {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|p| {
+            let end = p.find("/>").unwrap_or(p.len());
+            let el = &p[..end];
+            el.contains(&format!("stroke=\"{color}\""))
+                && el.split("points=\"").nth(1).map_or(0, |pts| {
+                    pts.split('"')
+                        .next()
+                        .unwrap_or("")
+                        .split_whitespace()
+                        .count()
+                }) >= min_points
+        })
+        .count()
+}
+
+fn options() -> SceneOptions {
+    SceneOptions {
+        algorithm: "proposed".to_string(),
+        ..SceneOptions::default()
+    }
+}
+
+#[test]
+fn group_scene_has_a_track_per_vehicle_legend_axes_and_title() {
+    let run = group();
+    let svg = scene_svg(&run.scenario, &run.recording, &options());
+    assert_well_formed(&svg);
+    // One long polyline per vehicle track, in the vehicle's colour.
+    for color in ["#1F3A93", "#E67E22", "#27AE60"] {
+        assert_eq!(long_polylines(&svg, color, 10), 1, "one track in {color}");
+    }
+    let texts = texts(&svg);
+    for label in [
+        "leader",
+        "follower 1",
+        "follower 2",
+        "obstacle",
+        "start",
+        "goal",
+        "x (m)",
+        "y (m)",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == label),
+            "legend or axis label {label:?}: {texts:?}"
+        );
+    }
+    assert!(texts.iter().any(|t| t == "tiny_group — proposed"), "title");
+    assert!(
+        texts.iter().any(|t| t.starts_with("formation")),
+        "snapshot legend"
+    );
+    // The obstacle is a filled polygon of 48 points.
+    assert!(count(&svg, "<polygon") >= 1);
+}
+
+#[test]
+fn single_scene_draws_one_track_and_both_obstacles() {
+    let run = single();
+    let svg = scene_svg(&run.scenario, &run.recording, &SceneOptions::default());
+    assert_well_formed(&svg);
+    assert_eq!(long_polylines(&svg, "#1F3A93", 10), 1);
+    assert_eq!(long_polylines(&svg, "#E67E22", 2), 0, "no follower track");
+    // Obstacle fills (plotters writes polygons filled, in the obstacle grey).
+    assert_eq!(
+        svg.split("<polygon")
+            .filter(|p| p.contains("fill=\"#B0B0B0\""))
+            .count(),
+        2 + 1,
+        "two obstacles and the legend patch are grey"
+    );
+    let texts = texts(&svg);
+    assert!(
+        texts.iter().any(|t| t == "tiny_single"),
+        "title without algorithm"
+    );
+    assert!(!texts.iter().any(|t| t.starts_with("follower")));
+}
+
+#[test]
+fn switches_are_labelled_on_the_leader_track() {
+    let run = group();
+    let mut recording = run.recording.clone();
+    let mid = recording.frames[recording.frames.len() / 2].time_s;
+    let formation = recording.frames[0]
+        .formation
+        .expect("group has a formation");
+    recording.switches.push(shoal_sim::FormationSwitch {
+        time_s: mid,
+        from: formation,
+        to: formation,
+    });
+    let svg = scene_svg(&run.scenario, &recording, &options());
+    assert_well_formed(&svg);
+    let texts = texts(&svg);
+    assert!(
+        texts.iter().any(|t| t.starts_with("→ ")),
+        "switch label: {texts:?}"
+    );
+    assert!(texts.iter().any(|t| t == "formation switch"));
+}
+
+#[test]
+fn scene_is_deterministic() {
+    let run = group();
+    let a = scene_svg(&run.scenario, &run.recording, &options());
+    let b = scene_svg(&run.scenario, &run.recording, &options());
+    assert_eq!(a, b);
+    // The snapshot interval changes the figure.
+    let every_10 = SceneOptions {
+        snapshot_every_s: 10.0,
+        ..options()
+    };
+    assert_ne!(a, scene_svg(&run.scenario, &run.recording, &every_10));
+}
+
+#[test]
+fn scene_of_an_empty_recording_is_still_a_figure() {
+    let run = group();
+    let mut recording = run.recording.clone();
+    recording.frames.clear();
+    recording.switches.clear();
+    let svg = scene_svg(&run.scenario, &recording, &options());
+    assert_well_formed(&svg);
+    let svg = scene_svg(
+        &run.scenario,
+        &recording,
+        &SceneOptions {
+            snapshot_every_s: f64::NAN,
+            ..options()
+        },
+    );
+    assert_well_formed(&svg);
+}
+
+#[test]
+fn comparison_overlays_every_algorithm_with_a_legend() {
+    let run = group();
+    let mut shifted = run.recording.clone();
+    for f in &mut shifted.frames {
+        for v in &mut f.vehicles {
+            v.pose.position.y += 5.0;
+        }
+    }
+    let runs = vec![
+        ("proposed".to_string(), run.recording.clone()),
+        ("apf".to_string(), shifted),
+    ];
+    let svg = comparison_svg(&run.scenario, &runs);
+    assert_well_formed(&svg);
+    // Each algorithm's leader is one solid polyline in the algorithm's colour.
+    assert_eq!(long_polylines(&svg, "#1F77B4", 10), 1);
+    assert_eq!(long_polylines(&svg, "#D62728", 10), 1);
+    let texts = texts(&svg);
+    for label in [
+        "leader",
+        "followers",
+        "obstacle",
+        "start",
+        "goal",
+        "x (m)",
+        "y (m)",
+    ] {
+        assert!(texts.iter().any(|t| t == label), "{label:?}: {texts:?}");
+    }
+    assert!(texts.iter().any(|t| t.starts_with("proposed")));
+    assert!(texts.iter().any(|t| t.starts_with("apf")));
+    assert_eq!(svg, comparison_svg(&run.scenario, &runs), "deterministic");
+}
+
+#[test]
+fn comparison_of_single_vehicle_runs_has_no_follower_legend() {
+    let run = single();
+    let runs = vec![("proposed".to_string(), run.recording.clone())];
+    let svg = comparison_svg(&run.scenario, &runs);
+    assert_well_formed(&svg);
+    assert!(!texts(&svg).iter().any(|t| t == "followers"));
+    let empty = comparison_svg(&run.scenario, &[]);
+    assert_well_formed(&empty);
+}
