@@ -93,6 +93,7 @@ fn switch_lines(chart: &mut Chart<'_, '_>, recording: &Recording, y: (f64, f64))
 }
 
 fn draw_delta(
+    root: &Area<'_>,
     area: &Area<'_>,
     scenario: &Scenario,
     recording: &Recording,
@@ -130,7 +131,7 @@ fn draw_delta(
     ))?;
     let (right, _) = chart.backend_coord(&(x.1, threshold));
     let (_, ty) = chart.backend_coord(&(x.0, threshold));
-    area.draw(&Text::new(
+    root.draw(&Text::new(
         format!("recovery threshold {} m", fixed(threshold, 1)),
         (right - 6, ty - 9),
         draw::text(11.0, &style::GOAL, HPos::Right),
@@ -155,7 +156,7 @@ fn draw_delta(
     for (k, s) in recording.switches.iter().enumerate() {
         let (sx, _) = chart.backend_coord(&(s.time_s, top));
         let (_, sy) = chart.backend_coord(&(x.0, top));
-        area.draw(&Text::new(
+        root.draw(&Text::new(
             format!("→ {}", style::kind_name(s.to)),
             (sx + 4, sy + 10 + (k as i32 % 2) * 14),
             draw::text(11.0, &style::SWITCH, HPos::Left),
@@ -174,7 +175,13 @@ fn draw_note(area: &Area<'_>, note: &str) -> DrawResult {
     Ok(())
 }
 
-fn draw_timeline(area: &Area<'_>, recording: &Recording, n: usize, x: (f64, f64)) -> DrawResult {
+fn draw_timeline(
+    root: &Area<'_>,
+    area: &Area<'_>,
+    recording: &Recording,
+    n: usize,
+    x: (f64, f64),
+) -> DrawResult {
     let rows = n.max(1) as f64;
     let mut chart = time_chart(area, x, (0.0, rows), X_LABEL_H)?;
     let tfmt = |v: &f64| fixed(*v, 0);
@@ -202,7 +209,7 @@ fn draw_timeline(area: &Area<'_>, recording: &Recording, n: usize, x: (f64, f64)
             )))?;
         }
         let (left, cy) = chart.backend_coord(&(x.0, y0 + 0.5));
-        area.draw(&Text::new(
+        root.draw(&Text::new(
             style::vehicle_label(id),
             (left - 8, cy),
             draw::text(12.0, &style::INK, HPos::Right),
@@ -311,13 +318,13 @@ pub fn deviation_svg(
         let (top, rest) = body.split_vertically(top_h);
         let (timeline, legend) = rest.split_vertically(timeline_h);
         if has_delta {
-            draw_delta(&top, scenario, recording, (t0, t1))?;
+            draw_delta(root, &top, scenario, recording, (t0, t1))?;
         } else if n <= 1 {
             draw_note(&top, "single vehicle: no formation deviation")?;
         } else {
             draw_note(&top, "no formation deviation recorded")?;
         }
-        draw_timeline(&timeline, recording, n, (t0, t1))?;
+        draw_timeline(root, &timeline, recording, n, (t0, t1))?;
         draw_behaviour_legend(&legend, recording)?;
         Ok(())
     })

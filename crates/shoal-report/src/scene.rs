@@ -38,8 +38,8 @@ const TITLE_H: u32 = 50;
 const X_LABEL_H: u32 = 44;
 const Y_LABEL_W: u32 = 62;
 const LEGEND_W: u32 = 200;
-const PLOT_MAX: (u32, u32) = (780, 720);
-const PLOT_MIN: (u32, u32) = (360, 280);
+const PLOT_MAX: (u32, u32) = (1000, 720);
+const PLOT_MIN: (u32, u32) = (320, 160);
 /// At most this many formation snapshots, whatever the interval.
 const MAX_SNAPSHOTS: usize = 200;
 
@@ -277,7 +277,7 @@ fn draw_switches(root: &Area<'_>, chart: &Chart<'_, '_>, recording: &Recording) 
         };
         root.draw(&Text::new(
             label,
-            (x, at.1 - 11),
+            (x, at.1 - 13),
             draw::text(12.0, &style::SWITCH, h),
         ))?;
     }

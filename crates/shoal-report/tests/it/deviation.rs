@@ -32,7 +32,7 @@ fn group_deviation_has_delta_threshold_timeline_and_legend() {
     // The timeline: at least one band per vehicle, in behaviour colours.
     let move_to_goal = svg.matches("fill=\"#4CAF50\"").count();
     assert!(
-        move_to_goal >= 3 + 1,
+        move_to_goal > 3,
         "bands and the legend patch: {move_to_goal}"
     );
 }
