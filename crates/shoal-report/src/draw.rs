@@ -45,11 +45,29 @@ fn failure_svg(message: &str) -> String {
 
 /// A text style of `size` px, anchored at `h` and vertically centred.
 pub(crate) fn text(size: f64, color: &'static RGBColor, h: HPos) -> TextStyle<'static> {
-    // plotters writes font-size = size / 1.24; scale up so the SVG says `size`.
-    (FONT, size * 1.24)
+    (FONT, plotters_font_size(size))
         .into_font()
         .color(color)
         .pos(Pos::new(h, VPos::Center))
+}
+
+/// The size to hand plotters for text of `size` px: it writes `font-size = size / 1.24`, so
+/// pick the float whose quotient is exactly `size` and the SVG says `13`, not
+/// `13.000000000000002`.
+fn plotters_font_size(size: f64) -> f64 {
+    let mut up = size * 1.24;
+    let mut down = up;
+    for _ in 0..16 {
+        if up / 1.24 == size {
+            return up;
+        }
+        if down / 1.24 == size {
+            return down;
+        }
+        up = up.next_up();
+        down = down.next_down();
+    }
+    size * 1.24
 }
 
 /// The figure's title and subtitle in the band at the top.

@@ -124,7 +124,7 @@ fn scene_chart<'a, 'b>(area: &'a Area<'b>, window: &Bounds) -> DrawResult<Chart<
         .light_line_style(TRANSPARENT)
         .axis_style(style::INK)
         .label_style(draw::text(11.0, &style::INK, HPos::Center))
-        .axis_desc_style(draw::text(13.0, &style::INK, HPos::Center))
+        .axis_desc_style(draw::text(14.0, &style::INK, HPos::Center))
         .x_label_formatter(&fmt)
         .y_label_formatter(&fmt)
         .x_desc("x (m)")

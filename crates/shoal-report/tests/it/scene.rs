@@ -188,3 +188,29 @@ fn comparison_of_single_vehicle_runs_has_no_follower_legend() {
     let empty = comparison_svg(&run.scenario, &[]);
     assert_well_formed(&empty);
 }
+
+#[test]
+fn non_finite_samples_do_not_reach_the_svg() {
+    let run = group();
+    let mut recording = run.recording.clone();
+    let k = recording.frames.len() / 3;
+    recording.frames[k].vehicles[1].pose.position.x = f64::NAN;
+    recording.frames[k].vehicles[2].pose.heading = f64::INFINITY;
+    recording.frames[k].delta = Some(f64::NAN);
+    let svg = scene_svg(&run.scenario, &recording, &options());
+    assert_well_formed(&svg);
+    let svg = shoal_report::deviation_svg(&run.scenario, &recording, &Default::default());
+    assert_well_formed(&svg);
+}
+
+#[test]
+fn font_sizes_are_short_numbers() {
+    let run = group();
+    let scene = scene_svg(&run.scenario, &run.recording, &options());
+    let deviation = shoal_report::deviation_svg(&run.scenario, &run.recording, &Default::default());
+    let both = scene + &deviation;
+    for size in both.split("font-size=\"").skip(1) {
+        let value = size.split('"').next().unwrap_or_default();
+        assert!(value.len() <= 4, "font-size {value}");
+    }
+}
