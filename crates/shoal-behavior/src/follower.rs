@@ -340,7 +340,7 @@ impl Pilot for FollowerPilot {
         }
         // Keep apart from the other vehicles, but never by turning toward an obstacle: if the
         // separated heading has less room than the chosen one, keep the heading and take only
-        // the slower speed.
+        // the slower speed. While avoiding an obstacle the vehicle keeps steerage way.
         let separated = keep_apart(
             pose.position,
             command,
@@ -348,7 +348,7 @@ impl Pilot for FollowerPilot {
             self.params.vehicle_spacing,
             self.params.max_speed,
         );
-        command = if separated.heading == command.heading
+        let mut adjusted = if separated.heading == command.heading
             || range(&self.view, separated.heading)
                 >= range(&self.view, command.heading).min(self.params.follower_avoid_range)
         {
@@ -359,6 +359,10 @@ impl Pilot for FollowerPilot {
                 heading: command.heading,
             }
         };
+        if avoid_toward.is_some() {
+            adjusted.speed = adjusted.speed.max(self.params.avoid_min_speed);
+        }
+        command = adjusted;
         Decision {
             command,
             behavior,
@@ -369,5 +373,9 @@ impl Pilot for FollowerPilot {
 
     fn sector_terms(&self) -> &[SectorTerms] {
         self.planner.sector_terms()
+    }
+
+    fn known_vehicles(&self) -> &[DVec2] {
+        &self.others
     }
 }

@@ -254,6 +254,10 @@ impl Pilot for LeaderPilot {
     fn sector_terms(&self) -> &[SectorTerms] {
         self.planner.sector_terms()
     }
+
+    fn known_vehicles(&self) -> &[DVec2] {
+        &self.others
+    }
 }
 
 /// The heading of the sector with the longest range (the way out when nothing is admissible).

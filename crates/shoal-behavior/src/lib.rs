@@ -134,6 +134,13 @@ pub trait Pilot {
     fn sector_terms(&self) -> &[shoal_planner::SectorTerms] {
         &[]
     }
+
+    /// Where this pilot believes the other vehicles are (from their messages), so perception
+    /// can keep their sonar returns out of the obstacle memory: a moving vehicle remembered as
+    /// an obstacle would leave a trail of phantom hulls. Empty for pilots that do not know.
+    fn known_vehicles(&self) -> &[shoal_geom::DVec2] {
+        &[]
+    }
 }
 
 impl<P: Pilot + ?Sized> Pilot for Box<P> {
@@ -143,5 +150,9 @@ impl<P: Pilot + ?Sized> Pilot for Box<P> {
 
     fn sector_terms(&self) -> &[shoal_planner::SectorTerms] {
         (**self).sector_terms()
+    }
+
+    fn known_vehicles(&self) -> &[shoal_geom::DVec2] {
+        (**self).known_vehicles()
     }
 }

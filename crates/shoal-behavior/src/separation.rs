@@ -1,17 +1,20 @@
-//! Keeping vehicles apart (the paper's concern with "inter-AUV collisions"): a command that would
-//! close on a known vehicle inside the guard distance loses its closing component, and inside
-//! d_min it is pushed away.
+//! Keeping vehicles apart (the paper's concern with "inter-AUV collisions"). Inside the guard
+//! distance a vehicle may close on another only slowly, and not at all at d_min: the speed is
+//! capped, the heading kept, so separation never fights the obstacle avoidance for the helm.
+//! Only inside d_min is the vehicle pushed away, which turns it.
 
 use shoal_geom::{DVec2, heading_of, heading_vector};
 
 use crate::Command;
 
-/// The guard distance as a multiple of d_min: inside it, closing on a vehicle is not allowed.
+/// The guard distance as a multiple of d_min: inside it, closing speed is limited.
 pub const GUARD_FACTOR: f64 = 1.5;
 
-/// Adjusts `command` so the vehicle at `position` does not close on any of the `others` within
-/// `GUARD_FACTOR * spacing`, and moves away from any within `spacing` (at up to `max_speed`).
-/// Far from everyone it returns the command unchanged.
+/// Adjusts `command` for the vehicle at `position` given the `others`' positions: within
+/// `GUARD_FACTOR * spacing` of one, the speed toward it is capped at a closing speed that falls
+/// linearly from `max_speed` at the guard distance to 0 at `spacing`; within `spacing`, the
+/// vehicle is pushed straight away at up to `max_speed`. Far from everyone the command is
+/// returned unchanged.
 pub fn keep_apart(
     position: DVec2,
     command: Command,
@@ -20,8 +23,9 @@ pub fn keep_apart(
     max_speed: f64,
 ) -> Command {
     let guard = GUARD_FACTOR * spacing;
-    let mut velocity = heading_vector(command.heading) * command.speed;
-    let mut changed = false;
+    let dir = heading_vector(command.heading);
+    let mut speed = command.speed;
+    let mut push = DVec2::ZERO;
     for &other in others {
         let offset = position - other;
         let distance = offset.length();
@@ -29,19 +33,22 @@ pub fn keep_apart(
             continue;
         }
         let away = offset / distance;
-        let closing = -velocity.dot(away);
-        if closing > 0.0 {
-            velocity += away * closing;
-            changed = true;
+        let closing_per_speed = -dir.dot(away);
+        if closing_per_speed > 0.0 {
+            let allowed = (max_speed * (distance - spacing) / (guard - spacing)).max(0.0);
+            speed = speed.min(allowed / closing_per_speed);
         }
         if distance < spacing {
-            velocity += away * (max_speed * (spacing - distance) / spacing);
-            changed = true;
+            push += away * (max_speed * (spacing - distance) / spacing);
         }
     }
-    if !changed {
-        return command;
+    if push == DVec2::ZERO {
+        return Command {
+            speed,
+            heading: command.heading,
+        };
     }
+    let velocity = dir * speed + push;
     let speed = velocity.length().min(max_speed);
     let heading = if speed > 1e-6 {
         heading_of(velocity)
@@ -68,32 +75,44 @@ mod tests {
     }
 
     #[test]
-    fn no_closing_inside_the_guard() {
-        // Heading straight at a vehicle 12 m ahead (guard 15 m): the closing speed is removed.
+    fn closing_is_slowed_inside_the_guard_and_stopped_at_d_min() {
+        // Straight at a vehicle 12.5 m ahead (guard 15, d_min 10): half of max speed allowed.
         let c = keep_apart(
             DVec2::ZERO,
             Command {
-                speed: 1.5,
+                speed: 2.5,
                 heading: 0.0,
             },
-            &[DVec2::new(12.0, 0.0)],
+            &[DVec2::new(12.5, 0.0)],
             10.0,
             2.5,
         );
-        assert!(c.speed < 1e-9);
-        // Obliquely: keeps the sideways part only.
+        assert!((c.speed - 1.25).abs() < 1e-9);
+        assert_eq!(c.heading, 0.0);
+        // At d_min, no closing at all.
         let c = keep_apart(
             DVec2::ZERO,
             Command {
                 speed: 2.0,
-                heading: 0.5,
+                heading: 0.0,
             },
-            &[DVec2::new(12.0, 0.0)],
+            &[DVec2::new(10.0, 0.0)],
             10.0,
             2.5,
         );
-        assert!((heading_vector(c.heading) * c.speed).x.abs() < 1e-9);
-        assert!(c.speed > 0.0);
+        assert!(c.speed < 1e-9);
+        // Moving away is never slowed.
+        let c = keep_apart(
+            DVec2::ZERO,
+            Command {
+                speed: 2.0,
+                heading: 3.1,
+            },
+            &[DVec2::new(11.0, 0.0)],
+            10.0,
+            2.5,
+        );
+        assert_eq!(c.speed, 2.0);
     }
 
     #[test]

@@ -53,51 +53,46 @@ impl Hull {
         if points.is_empty() || points.iter().any(|p| !p.is_finite()) {
             return None;
         }
-        let mut vertices = if points.len() >= 3 {
-            convex_hull(points)
-        } else {
-            points.to_vec()
-        };
-        vertices.dedup();
-        if vertices.len() == 2 && vertices[0] == vertices[1] {
-            vertices.pop();
-        }
-        if vertices.is_empty() {
-            vertices.push(points[0]);
-        }
-        if vertices.len() >= 3 {
+        if points.len() >= 3 {
+            let mut vertices = convex_hull(points);
+            vertices.dedup();
             // Keep nearly collinear vertices: dropping one would leave a return outside the hull.
             let mut area2 = crate::shape::twice_signed_area(&vertices);
             if area2 < 0.0 {
                 vertices.reverse();
                 area2 = -area2;
             }
-            let poly = if area2 > 0.0 {
-                ConvexPolygon::from_convex_polyline_unmodified(vertices.clone())
-            } else {
-                None
-            };
-            if let Some(poly) = poly {
+            if vertices.len() >= 3
+                && area2 > 0.0
+                && let Some(poly) = ConvexPolygon::from_convex_polyline_unmodified(vertices)
+            {
                 let vertices = poly.points().to_vec();
                 return Some(Self {
                     vertices,
                     shape: HullShape::Polygon(poly),
                 });
             }
-            // Collinear: keep the two extreme points.
-            let dir = vertices[1] - vertices[0];
-            let (mut lo, mut hi) = (vertices[0], vertices[0]);
-            for &p in &vertices {
-                if (p - vertices[0]).dot(dir) < (lo - vertices[0]).dot(dir) {
-                    lo = p;
-                }
-                if (p - vertices[0]).dot(dir) > (hi - vertices[0]).dot(dir) {
-                    hi = p;
-                }
-            }
-            vertices = vec![lo, hi];
         }
-        if vertices.len() == 2 && vertices[0] != vertices[1] {
+        // Collinear (or one or two points): the segment between the two extreme inputs. They are
+        // found among the inputs themselves, since a convex hull routine may return any two of
+        // a set of collinear points.
+        let origin = points[0];
+        let far = points.iter().copied().max_by(|a, b| {
+            a.distance_squared(origin)
+                .total_cmp(&b.distance_squared(origin))
+        })?;
+        let dir = far - origin;
+        let along = |p: &DVec2| (*p - origin).dot(dir);
+        let lo = points
+            .iter()
+            .copied()
+            .min_by(|a, b| along(a).total_cmp(&along(b)))?;
+        let hi = points
+            .iter()
+            .copied()
+            .max_by(|a, b| along(a).total_cmp(&along(b)))?;
+        let vertices = if lo == hi { vec![lo] } else { vec![lo, hi] };
+        if vertices.len() == 2 {
             let shape = HullShape::Segment(Segment::new(vertices[0], vertices[1]));
             return Some(Self { vertices, shape });
         }
@@ -211,16 +206,19 @@ impl Hull {
             return self;
         }
         let mut v = self.vertices;
+        // How far a vertex stands off the segment between its neighbours (not the infinite
+        // line: on a sliver hull the end vertices lie on that line's extension).
         let sag = |v: &[DVec2], i: usize| {
             let n = v.len();
             let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
             let chord = b - a;
-            let len = chord.length();
-            if len == 0.0 {
-                p.distance(a)
+            let len2 = chord.length_squared();
+            let t = if len2 > 0.0 {
+                ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
             } else {
-                (p - a).perp_dot(chord).abs() / len
-            }
+                0.0
+            };
+            p.distance(a + chord * t)
         };
         while v.len() > 3 {
             let (i, d) = (0..v.len())

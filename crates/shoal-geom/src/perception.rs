@@ -3,6 +3,7 @@
 //! vehicle does not vanish when it leaves the fan.
 
 use crate::hull::Hull;
+use crate::math::DVec2;
 use crate::sonar::Scan;
 
 /// A perception parameter out of its range.
@@ -77,6 +78,17 @@ impl PerceptionConfig {
 /// returns of neighbouring beams, see [`PerceptionConfig::min_incidence`]), and returns each
 /// cluster's convex hull.
 pub fn cluster_hulls(scan: &Scan, config: &PerceptionConfig) -> Vec<Hull> {
+    cluster_hulls_excluding(scan, config, &[], 0.0)
+}
+
+/// [`cluster_hulls`] over the returns farther than `radius` from every point of `exclude` (the
+/// places where the vehicle knows other vehicles are).
+pub fn cluster_hulls_excluding(
+    scan: &Scan,
+    config: &PerceptionConfig,
+    exclude: &[DVec2],
+    radius: f64,
+) -> Vec<Hull> {
     let beam_width = match scan.layout() {
         Some(layout) if !scan.beam_ranges.is_empty() => {
             layout.opening() / scan.beam_ranges.len() as f64
@@ -86,7 +98,12 @@ pub fn cluster_hulls(scan: &Scan, config: &PerceptionConfig) -> Vec<Hull> {
     let mut hulls = Vec::new();
     let mut cluster = Vec::new();
     let mut previous: Option<&crate::sonar::SonarHit> = None;
-    for hit in &scan.hits {
+    let r2 = radius * radius;
+    for hit in scan.hits.iter().filter(|h| {
+        exclude
+            .iter()
+            .all(|e| e.distance_squared(h.point_in_world) > r2)
+    }) {
         if let Some(q) = previous {
             // Only neighbouring beams link adaptively: a beam between them that saw nothing has
             // looked through the gap.
@@ -154,7 +171,13 @@ impl HullMemory {
     /// 3. each fresh cluster hull is merged into the remembered hulls within the merge distance,
     ///    or remembered as a new obstacle.
     pub fn update(&mut self, now_s: f64, scan: &Scan) {
-        let fresh = cluster_hulls(scan, &self.config);
+        self.update_excluding(now_s, scan, &[], 0.0);
+    }
+
+    /// [`HullMemory::update`], keeping out of the memory the returns within `radius` of the
+    /// points of `exclude` (where the vehicle knows other vehicles are, from their messages).
+    pub fn update_excluding(&mut self, now_s: f64, scan: &Scan, exclude: &[DVec2], radius: f64) {
+        let fresh = cluster_hulls_excluding(scan, &self.config, exclude, radius);
         let memory_s = self.config.memory_s;
         let tolerance = self.config.merge_distance.max(self.config.link_distance);
         self.remembered.retain(|r| {

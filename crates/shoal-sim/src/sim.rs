@@ -351,7 +351,13 @@ impl<'s> Simulation<'s> {
                 &mut self.sonar_rng,
                 &mut agent.scan,
             );
-            agent.memory.update(t, &agent.scan);
+            let known = agent.pilot.known_vehicles();
+            agent.memory.update_excluding(
+                t,
+                &agent.scan,
+                known,
+                shoal_behavior::VEHICLE_MASK_RADIUS,
+            );
         }
     }
 

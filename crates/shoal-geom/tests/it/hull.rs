@@ -143,3 +143,62 @@ fn a_circle_seen_many_times_keeps_few_vertices() {
     assert!(hull.vertices().len() <= 24, "{}", hull.vertices().len());
     assert!(hull.vertices().len() >= 12, "{}", hull.vertices().len());
 }
+
+#[test]
+fn collinear_sightings_merge_into_the_whole_segment() {
+    let a = Hull::from_points(&[
+        DVec2::new(150.0, 10.0),
+        DVec2::new(150.0, 0.0),
+        DVec2::new(150.0, 5.0),
+    ])
+    .unwrap();
+    let b = Hull::from_points(&[DVec2::new(150.0, -2.0), DVec2::new(150.0, -12.0)]).unwrap();
+    assert!(a.gap(&b) < 2.5);
+    let m = a.merged(&b);
+    let ys: Vec<f64> = m.vertices().iter().map(|v| v.y).collect();
+    assert!(ys.contains(&10.0) && ys.contains(&-12.0), "{ys:?}");
+}
+
+#[test]
+fn merging_slivers_keeps_their_ends() {
+    // Returns along a wall, a hair off collinear: the merged hull must keep both ends.
+    let mut hull = Hull::from_points(&[
+        DVec2::new(150.0, 30.0),
+        DVec2::new(150.000001, 25.0),
+        DVec2::new(150.0, 20.0),
+    ])
+    .unwrap();
+    for k in 0..20 {
+        let y = 20.0 - 2.5 * k as f64;
+        let s = Hull::from_points(&[
+            DVec2::new(150.0, y),
+            DVec2::new(150.000002, y - 1.0),
+            DVec2::new(150.0, y - 2.5),
+        ])
+        .unwrap();
+        hull = hull.merged(&s);
+    }
+    let ys: Vec<f64> = hull.vertices().iter().map(|v| v.y).collect();
+    let (lo, hi) = ys
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| {
+            (a.min(y), b.max(y))
+        });
+    assert!(hi >= 30.0 - 1e-9 && lo <= -30.0 + 1e-9, "{ys:?}");
+}
+
+proptest! {
+    /// Any collinear set gives the segment between its two extremes.
+    #[test]
+    fn collinear_points_give_their_extremes(
+        ts in prop::collection::vec((-50.0..50.0f64, -1e-9..1e-9f64), 2..8), angle in -3.2..3.2f64,
+    ) {
+        // On a line, give or take rounding (returns along a wall are never exactly collinear).
+        let dir = DVec2::from_angle(angle);
+        let pts: Vec<DVec2> = ts.iter().map(|(t, off)| DVec2::new(150.0, -20.0) + dir * *t + dir.perp() * *off).collect();
+        let hull = Hull::from_points(&pts).unwrap();
+        for p in &pts {
+            prop_assert!(hull.distance_to_point(*p) < 1e-6, "{p:?} outside {:?}", hull.vertices());
+        }
+    }
+}

@@ -194,3 +194,34 @@ fn a_static_obstacle_stays_remembered_while_passing_it() {
         }
     }
 }
+
+#[test]
+fn a_wall_passed_alongside_is_remembered_whole() {
+    // A 60 m face at x = 150 passed heading south 13 m off it: the memory must keep the whole
+    // stretch already seen, not just the latest returns.
+    let wall = Obstacle::rect(DVec2::new(170.0, 5.0), DVec2::new(20.0, 30.0), 0.0).unwrap();
+    let world = World::new(vec![wall]);
+    let s = Sonar::new(SonarConfig {
+        max_range: 60.0,
+        sectors: 64,
+        ..SonarConfig::default()
+    })
+    .unwrap();
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    for k in 0..60 {
+        let pose = Pose::new(DVec2::new(137.0, 40.0 - k as f64 * 0.8), -1.45);
+        memory.update(k as f64 * 0.5, &s.scan(&world, &[], &pose, &mut rng));
+    }
+    let ys: Vec<f64> = memory
+        .hulls()
+        .iter()
+        .flat_map(|h| h.vertices().iter().map(|v| v.y))
+        .collect();
+    let (lo, hi) = ys
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| {
+            (a.min(y), b.max(y))
+        });
+    assert!(hi - lo > 40.0, "remembered only y in [{lo:.1}, {hi:.1}]");
+}

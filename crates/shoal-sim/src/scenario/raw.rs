@@ -57,6 +57,10 @@ pub struct RawScenario {
     /// A vehicle with no admissible heading (or stuck) for this long ends the run, s.
     #[serde(default = "default_trapped_after")]
     pub trapped_after_s: f64,
+    /// Parameters of the baselines, by algorithm name (`apf: (k_rep: 3000.0)`): read by whoever
+    /// builds the baseline pilots; the simulator itself does not look inside.
+    #[serde(default)]
+    pub baselines: std::collections::BTreeMap<String, ron::Value>,
 }
 
 fn default_trapped_after() -> f64 {

@@ -1,0 +1,259 @@
+//! The algorithms a run can use, by name: the proposed method and the baselines. This is the only
+//! place that knows concrete pilots; the simulator only knows the `Pilot` seam. Baseline
+//! parameters come from the scenario's `baselines` table (`apf: (k_rep: 3000.0)`), on top of the
+//! documented defaults, and are validated like the rest.
+
+use serde::Deserialize;
+use shoal_baselines::{
+    ApfFormationPilot, ApfParams, ApfPilot, RrtConfig, RrtParams, RrtPilot, SingleSetup, SplitPilot,
+};
+use shoal_sim::Scenario;
+use shoal_sim::shoal_behavior::{FollowerSetup, LeaderSetup, Pilot};
+
+/// Every selectable algorithm and what it is.
+pub(crate) const ALGORITHMS: &[(&str, &str)] = &[
+    (
+        "proposed",
+        "leader-follower + behaviour selection with the sonar-sector planner (the paper's method)",
+    ),
+    (
+        "apf",
+        "artificial potential field: single vehicle, or the formation APF with inter-vehicle terms",
+    ),
+    (
+        "rrt",
+        "RRT on the obstacles the sonar has revealed, replanned as more appear (single vehicle)",
+    ),
+    (
+        "split",
+        "formation split: each vehicle avoids on its own toward its slot, regrouping after",
+    ),
+];
+
+/// The scenario's overrides of the APF parameters (every field optional).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct RawApf {
+    cruise_speed: f64,
+    k_att: f64,
+    attract_distance: f64,
+    k_rep: f64,
+    influence: f64,
+    repulsion_bins: usize,
+    k_rep_vehicle: f64,
+    vehicle_influence: f64,
+    arrival_radius: f64,
+    approach_radius: f64,
+    min_speed: f64,
+    max_speed: f64,
+    speed_gain: f64,
+    lookahead: f64,
+    progress_window_s: f64,
+    min_progress: f64,
+    stall_force: f64,
+    stall_s: f64,
+    stuck_speed: f64,
+}
+
+impl Default for RawApf {
+    fn default() -> Self {
+        let d = ApfParams::default();
+        Self {
+            cruise_speed: d.cruise_speed,
+            k_att: d.k_att,
+            attract_distance: d.attract_distance,
+            k_rep: d.k_rep,
+            influence: d.influence,
+            repulsion_bins: d.repulsion_bins,
+            k_rep_vehicle: d.k_rep_vehicle,
+            vehicle_influence: d.vehicle_influence,
+            arrival_radius: d.arrival_radius,
+            approach_radius: d.approach_radius,
+            min_speed: d.min_speed,
+            max_speed: d.max_speed,
+            speed_gain: d.speed_gain,
+            lookahead: d.lookahead,
+            progress_window_s: d.progress_window_s,
+            min_progress: d.min_progress,
+            stall_force: d.stall_force,
+            stall_s: d.stall_s,
+            stuck_speed: d.stuck_speed,
+        }
+    }
+}
+
+impl From<RawApf> for ApfParams {
+    fn from(r: RawApf) -> Self {
+        Self {
+            cruise_speed: r.cruise_speed,
+            k_att: r.k_att,
+            attract_distance: r.attract_distance,
+            k_rep: r.k_rep,
+            influence: r.influence,
+            repulsion_bins: r.repulsion_bins,
+            k_rep_vehicle: r.k_rep_vehicle,
+            vehicle_influence: r.vehicle_influence,
+            arrival_radius: r.arrival_radius,
+            approach_radius: r.approach_radius,
+            min_speed: r.min_speed,
+            max_speed: r.max_speed,
+            speed_gain: r.speed_gain,
+            lookahead: r.lookahead,
+            progress_window_s: r.progress_window_s,
+            min_progress: r.min_progress,
+            stall_force: r.stall_force,
+            stall_s: r.stall_s,
+            stuck_speed: r.stuck_speed,
+        }
+    }
+}
+
+/// The scenario's overrides of the RRT parameters (every field optional; the seed defaults to
+/// the scenario's).
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+struct RawRrt {
+    seed: Option<u64>,
+    step: Option<f64>,
+    goal_bias: Option<f64>,
+    max_iterations: Option<usize>,
+    margin: Option<f64>,
+    shortcut: Option<bool>,
+    clearance: Option<f64>,
+    cruise_speed: Option<f64>,
+    approach_radius: Option<f64>,
+    min_speed: Option<f64>,
+    waypoint_radius: Option<f64>,
+    arrival_radius: Option<f64>,
+    retry_s: Option<f64>,
+    avoid_range: Option<f64>,
+}
+
+impl RawRrt {
+    fn into_params(self, scenario_seed: u64) -> RrtParams {
+        let d = RrtParams::default();
+        let p = RrtConfig::default();
+        RrtParams {
+            seed: self.seed.unwrap_or(scenario_seed),
+            planner: RrtConfig {
+                step: self.step.unwrap_or(p.step),
+                goal_bias: self.goal_bias.unwrap_or(p.goal_bias),
+                max_iterations: self.max_iterations.unwrap_or(p.max_iterations),
+                margin: self.margin.unwrap_or(p.margin),
+                shortcut: self.shortcut.unwrap_or(p.shortcut),
+            },
+            clearance: self.clearance.unwrap_or(d.clearance),
+            cruise_speed: self.cruise_speed.unwrap_or(d.cruise_speed),
+            approach_radius: self.approach_radius.unwrap_or(d.approach_radius),
+            min_speed: self.min_speed.unwrap_or(d.min_speed),
+            waypoint_radius: self.waypoint_radius.unwrap_or(d.waypoint_radius),
+            arrival_radius: self.arrival_radius.unwrap_or(d.arrival_radius),
+            retry_s: self.retry_s.unwrap_or(d.retry_s),
+            avoid_range: self.avoid_range.unwrap_or(d.avoid_range),
+        }
+    }
+}
+
+/// The scenario's `baselines.<name>` table parsed as `T` (defaults when absent).
+fn overrides<T: for<'de> Deserialize<'de> + Default>(
+    scenario: &Scenario,
+    name: &str,
+) -> Result<T, String> {
+    match scenario.raw.baselines.get(name) {
+        None => Ok(T::default()),
+        Some(value) => value
+            .clone()
+            .into_rust::<T>()
+            .map_err(|e| format!("{}: baselines.{name}: {e}", scenario.name)),
+    }
+}
+
+fn leader_setup(scenario: &Scenario) -> LeaderSetup {
+    LeaderSetup {
+        id: 0,
+        goal: scenario.goal,
+        original: scenario.formation.clone(),
+        narrow: scenario.narrow.clone(),
+    }
+}
+
+fn single_vehicle(scenario: &Scenario, algorithm: &str) -> Result<(), String> {
+    if scenario.vehicles.len() == 1 {
+        Ok(())
+    } else {
+        Err(format!(
+            "{}: `{algorithm}` drives a single vehicle, the scenario has {}",
+            scenario.name,
+            scenario.vehicles.len()
+        ))
+    }
+}
+
+/// The pilots of `algorithm` for `scenario`, leader first.
+pub(crate) fn pilots(algorithm: &str, scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, String> {
+    let named = |e: &dyn std::fmt::Display| format!("{}: {algorithm}: {e}", scenario.name);
+    let followers = || {
+        scenario.vehicles.iter().filter_map(|v| {
+            v.slot.map(|slot| FollowerSetup {
+                id: v.id,
+                leader: 0,
+                slot,
+            })
+        })
+    };
+    match algorithm {
+        "proposed" => shoal_sim::proposed_pilots(scenario).map_err(|e| named(&e)),
+        "apf" => {
+            let params: ApfParams = overrides::<RawApf>(scenario, "apf")?.into();
+            if scenario.vehicles.len() == 1 {
+                let setup = SingleSetup {
+                    id: 0,
+                    goal: scenario.goal,
+                };
+                return Ok(vec![Box::new(
+                    ApfPilot::new(setup, params).map_err(|e| named(&e))?,
+                )]);
+            }
+            let mut pilots: Vec<Box<dyn Pilot>> = vec![Box::new(
+                ApfFormationPilot::leader(leader_setup(scenario), params).map_err(|e| named(&e))?,
+            )];
+            for setup in followers() {
+                pilots.push(Box::new(
+                    ApfFormationPilot::follower(setup, params).map_err(|e| named(&e))?,
+                ));
+            }
+            Ok(pilots)
+        }
+        "rrt" => {
+            single_vehicle(scenario, algorithm)?;
+            let params = overrides::<RawRrt>(scenario, "rrt")?.into_params(scenario.seed);
+            let setup = SingleSetup {
+                id: 0,
+                goal: scenario.goal,
+            };
+            Ok(vec![Box::new(
+                RrtPilot::new(setup, params).map_err(|e| named(&e))?,
+            )])
+        }
+        "split" => {
+            let params = scenario.behavior;
+            let mut pilots: Vec<Box<dyn Pilot>> = vec![Box::new(
+                SplitPilot::leader(leader_setup(scenario), params).map_err(|e| named(&e))?,
+            )];
+            for setup in followers() {
+                pilots.push(Box::new(
+                    SplitPilot::follower(setup, params).map_err(|e| named(&e))?,
+                ));
+            }
+            Ok(pilots)
+        }
+        other => Err(format!(
+            "unknown algorithm `{other}`; choose one of: {}",
+            ALGORITHMS
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+    }
+}
