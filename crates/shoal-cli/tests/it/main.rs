@@ -1,1 +1,250 @@
-//! Integration tests of the shoal command line.
+//! Integration tests of the `shoal` binary: what a user sees.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn shoal() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_shoal"))
+}
+
+fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join(format!("{name}.ron"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shoal-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// `metrics.json` without its wall-clock figures, which are the only values that vary.
+fn deterministic_metrics(path: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let obj = v.as_object_mut().unwrap();
+    obj.remove("wall_time_s");
+    obj.remove("real_time_factor");
+    for vehicle in obj["vehicles"].as_array_mut().unwrap() {
+        let vehicle = vehicle.as_object_mut().unwrap();
+        vehicle.remove("mean_decision_us");
+        vehicle.remove("max_decision_us");
+    }
+    v
+}
+
+#[test]
+fn run_writes_the_four_files_with_the_promised_keys() {
+    let out = scratch("run");
+    let status = shoal()
+        .args(["run"])
+        .arg(scenario("single-discrete"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&status.stdout);
+    assert!(stdout.contains("reached"), "{stdout}");
+    for file in [
+        "trajectory.csv",
+        "metrics.json",
+        "figure.svg",
+        "deviation.svg",
+    ] {
+        assert!(out.join(file).exists(), "{file} missing");
+    }
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    assert_eq!(
+        csv.lines().next().unwrap(),
+        "t,id,role,x,y,psi,u,v,r,behaviour,formation,delta"
+    );
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    for key in [
+        "scenario",
+        "algorithm",
+        "seed",
+        "outcome",
+        "collisions",
+        "sim_time_s",
+        "wall_time_s",
+        "real_time_factor",
+        "min_obstacle_clearance_m",
+        "min_inter_vehicle_distance_m",
+        "max_inter_vehicle_distance_m",
+        "mean_formation_deviation_m",
+        "final_formation_deviation_m",
+        "formation_recovery_time_s",
+        "formation_switches",
+        "vehicles",
+    ] {
+        assert!(metrics.get(key).is_some(), "metrics.json lacks {key}");
+    }
+    for key in [
+        "id",
+        "role",
+        "reached_goal",
+        "path_length_m",
+        "heading_change_deg",
+        "min_obstacle_clearance_m",
+    ] {
+        assert!(
+            metrics["vehicles"][0].get(key).is_some(),
+            "vehicles[0] lacks {key}"
+        );
+    }
+    assert!(
+        std::fs::read_to_string(out.join("figure.svg"))
+            .unwrap()
+            .trim_end()
+            .ends_with("</svg>")
+    );
+    // No temporary files are left behind by the atomic writes.
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(leftovers.is_empty());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn the_same_scenario_and_seed_give_identical_outputs() {
+    let (a, b) = (scratch("det-a"), scratch("det-b"));
+    for dir in [&a, &b] {
+        let s = shoal()
+            .arg("run")
+            .arg(scenario("formation-discrete"))
+            .arg("--out")
+            .arg(dir)
+            .output()
+            .unwrap();
+        assert!(s.status.success());
+    }
+    for file in ["trajectory.csv", "figure.svg", "deviation.svg"] {
+        assert_eq!(
+            std::fs::read(a.join(file)).unwrap(),
+            std::fs::read(b.join(file)).unwrap(),
+            "{file} differs"
+        );
+    }
+    assert_eq!(
+        deterministic_metrics(&a.join("metrics.json")),
+        deterministic_metrics(&b.join("metrics.json"))
+    );
+    // --seed changes the seed recorded.
+    let c = scratch("det-c");
+    let s = shoal()
+        .arg("run")
+        .arg(scenario("single-discrete"))
+        .args(["--seed", "9", "--out"])
+        .arg(&c)
+        .output()
+        .unwrap();
+    assert!(s.status.success());
+    assert_eq!(deterministic_metrics(&c.join("metrics.json"))["seed"], 9);
+    for dir in [a, b, c] {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
+fn validate_accepts_every_bundled_scenario() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "ron") {
+            let s = shoal().arg("validate").arg(&path).output().unwrap();
+            assert!(
+                s.status.success(),
+                "{}: {}",
+                path.display(),
+                String::from_utf8_lossy(&s.stderr)
+            );
+            count += 1;
+        }
+    }
+    assert!(count >= 10);
+}
+
+#[test]
+fn bad_input_is_one_clear_message_and_a_failing_exit_code() {
+    let dir = scratch("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.ron");
+    std::fs::write(&bad, "(\n  name: \"x\",\n  duration_s: -5.0,\n  vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],\n  formation: Single,\n  narrow_formation: Single,\n  goal: (10.0, 0.0),\n)\n").unwrap();
+    let s = shoal().arg("validate").arg(&bad).output().unwrap();
+    assert!(!s.status.success());
+    let stderr = String::from_utf8_lossy(&s.stderr);
+    assert!(
+        stderr.starts_with("error: ") && stderr.contains("duration_s") && stderr.contains("-5"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let s = shoal().args(["run", "/no/such.ron"]).output().unwrap();
+    assert!(!s.status.success());
+    let s = shoal()
+        .arg("run")
+        .arg(scenario("single-discrete"))
+        .args(["--algorithm", "nope"])
+        .output()
+        .unwrap();
+    assert!(!s.status.success());
+    assert!(String::from_utf8_lossy(&s.stderr).contains("unknown algorithm `nope`"));
+    let s = shoal()
+        .arg("run")
+        .arg(scenario("formation-discrete"))
+        .args(["--algorithm", "rrt"])
+        .output()
+        .unwrap();
+    assert!(!s.status.success(), "rrt drives a single vehicle");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn compare_writes_tables_with_every_algorithm() {
+    let out = scratch("compare");
+    let s = shoal()
+        .arg("compare")
+        .arg(scenario("single-discrete"))
+        .args(["--algorithms", "proposed,apf,rrt", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    let rows: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(out.join("comparison.json")).unwrap())
+            .unwrap();
+    let names: Vec<&str> = rows
+        .iter()
+        .map(|r| r["algorithm"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["proposed", "apf", "rrt"]);
+    for row in &rows {
+        for key in ["min_obstacle_clearance_m", "sim_time_s"] {
+            assert!(
+                row[key].as_f64().is_some_and(f64::is_finite),
+                "{key}: {row}"
+            );
+        }
+        for v in row["vehicles"].as_array().unwrap() {
+            for key in ["path_length_m", "heading_change_deg", "mean_decision_us"] {
+                assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
+            }
+        }
+    }
+    let md = std::fs::read_to_string(out.join("comparison.md")).unwrap();
+    for name in ["proposed", "apf", "rrt"] {
+        assert!(md.contains(name), "{md}");
+    }
+    assert!(out.join("comparison.svg").exists() && out.join("apf/figure.svg").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
