@@ -291,7 +291,7 @@ impl SingleSetup {
 ///
 /// Steers along attraction + obstacle repulsion at the cruise speed; reports
 /// [`PilotStatus::Stuck`]`("apf_local_minimum")` and stops (latched) when it makes no progress or
-/// its force vanishes, see `BASELINES.md`.
+/// its force vanishes, see docs/algorithm.md ("Baselines").
 #[derive(Debug, Clone)]
 pub struct ApfPilot {
     setup: SingleSetup,

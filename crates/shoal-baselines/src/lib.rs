@@ -6,7 +6,7 @@
 //! I/O, reads no clock and uses no global random generator (the RRT owns a generator seeded from
 //! its configuration).
 //!
-//! Equations, parameters and interpretations are in `BASELINES.md` next to this crate's manifest.
+//! Equations, parameters and interpretations are in docs/algorithm.md ("Baselines").
 
 mod apf;
 mod apf_formation;

@@ -200,7 +200,7 @@ impl Formation {
     /// (40 m, ±150 deg), in the order port-inner, starboard-inner, port-outer, starboard-outer.
     ///
     /// The paper's Table 8 values are not available to us; the wedge extends the triangle with
-    /// the same angle, which is an assumption (see FORMULAS.md).
+    /// the same angle, which is an assumption (see docs/algorithm.md).
     pub fn five_vehicle() -> Self {
         Self {
             kind: FormationKind::Wedge,
