@@ -13,7 +13,6 @@ use crate::scenario::CommsConfig;
 struct InFlight {
     deliver_at_s: f64,
     to: usize,
-    order: u64,
     message: Message,
 }
 
@@ -23,7 +22,6 @@ pub struct Comms {
     config: CommsConfig,
     last_sent_s: Vec<f64>,
     in_flight: Vec<InFlight>,
-    order: u64,
     sent: u64,
     lost: u64,
 }
@@ -35,7 +33,6 @@ impl Comms {
             config,
             last_sent_s: vec![f64::NEG_INFINITY; vehicles],
             in_flight: Vec::new(),
-            order: 0,
             sent: 0,
             lost: 0,
         }
@@ -76,11 +73,9 @@ impl Comms {
                 self.lost += 1;
                 continue;
             }
-            self.order += 1;
             self.in_flight.push(InFlight {
                 deliver_at_s: now_s + self.config.latency_s,
                 to,
-                order: self.order,
                 message: message.clone(),
             });
         }
@@ -89,17 +84,12 @@ impl Comms {
     /// Moves every message for `to` that has arrived by `now_s` into `inbox`, oldest first.
     pub fn deliver(&mut self, now_s: f64, to: usize, inbox: &mut Vec<Message>) {
         inbox.clear();
-        let mut arrived: Vec<InFlight> = Vec::new();
-        let mut i = 0;
-        while i < self.in_flight.len() {
-            if self.in_flight[i].to == to && self.in_flight[i].deliver_at_s <= now_s + 1e-9 {
-                arrived.push(self.in_flight.swap_remove(i));
-            } else {
-                i += 1;
-            }
-        }
-        arrived.sort_by_key(|m| m.order);
-        inbox.extend(arrived.into_iter().map(|m| m.message));
+        // Messages are queued in the order they were sent, and extraction keeps that order.
+        inbox.extend(
+            self.in_flight
+                .extract_if(.., |m| m.to == to && m.deliver_at_s <= now_s + 1e-9)
+                .map(|m| m.message),
+        );
     }
 
     /// Messages offered to the link, per recipient.
