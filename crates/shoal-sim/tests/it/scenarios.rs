@@ -175,33 +175,3 @@ fn narrow_waterway_stages() {
         Some(FormationKind::Triangle)
     );
 }
-
-#[test]
-#[ignore]
-fn dbg_one() {
-    let name = std::env::var("DBG_SCENARIO").unwrap_or("formation-simple".into());
-    let (_, rec, _) = run_bundled(&name);
-    let id: usize = std::env::var("DBG_ID")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1);
-    for f in rec.frames.iter() {
-        let v = &f.vehicles[id];
-        let l = &f.vehicles[0];
-        eprintln!(
-            "t={:.1} L[{:.0},{:.0} {:.0}°] V[{:.1},{:.1} {:.0}° u{:.1} {} c{:.1} sp{:.1}/{:.0}]",
-            f.time_s,
-            l.pose.position.x,
-            l.pose.position.y,
-            l.pose.heading.to_degrees(),
-            v.pose.position.x,
-            v.pose.position.y,
-            v.pose.heading.to_degrees(),
-            v.nu.u,
-            v.behavior.name(),
-            v.clearance_m,
-            v.setpoint.speed,
-            v.setpoint.heading.to_degrees()
-        );
-    }
-}
