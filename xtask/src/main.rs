@@ -1,6 +1,8 @@
-//! xtask: project chores run as `cargo xtask <task>`: `ci` (what `.ci/run` checks) and `tidy`
-//! (the architecture's invariants, also run as ordinary tests).
+//! xtask: project chores run as `cargo xtask <task>`: `ci` (what `.ci/run` checks), `tidy`
+//! (the architecture's invariants, also run as ordinary tests) and `paper` (re-runs the paper's
+//! experiments and regenerates `docs/results.md` with its figures).
 
+mod paper;
 mod tidy;
 
 use std::path::{Path, PathBuf};
@@ -43,6 +45,16 @@ fn ci() -> Result<(), String> {
     run("cargo", &["test", "--workspace"])
 }
 
+const USAGE: &str = "\
+usage: cargo xtask <task>
+
+tasks:
+  ci     formatting, clippy (warnings are errors) and the workspace's tests
+  tidy   the architecture's invariants (layering, crate docs, purity)
+  paper  build the release CLI, re-run the paper's experiments from scenarios/ and write
+         docs/results.md, docs/results/<scenario>/ (figures) and docs/results/timing.md;
+         the binary is looked for in $CARGO_TARGET_DIR/release, else target/release";
+
 fn main() -> ExitCode {
     let task = std::env::args().nth(1).unwrap_or_default();
     let result = match task.as_str() {
@@ -56,7 +68,13 @@ fn main() -> ExitCode {
                 Err(problems.join("\n"))
             }
         }
-        _ => Err(format!("unknown task `{task}`; tasks: ci, tidy")),
+        "paper" => paper::paper(&workspace_root()),
+        "help" | "--help" | "-h" => {
+            eprintln!("{USAGE}");
+            Ok(())
+        }
+        "" => Err(format!("name a task\n\n{USAGE}")),
+        _ => Err(format!("unknown task `{task}`\n\n{USAGE}")),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
