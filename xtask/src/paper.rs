@@ -364,6 +364,9 @@ fn rules_md() -> String {
     )
 }
 
+const TIMING_NOTE: &str = "The planner's compute time per decision is a wall-clock figure: it is in \
+                           [results/timing.md](results/timing.md).\n\n";
+
 struct Section {
     title: &'static str,
     anchor: &'static str,
@@ -416,6 +419,7 @@ fn table_1(results: &Results) -> Result<Section, String> {
     headers[0] = "scene";
     s += &table(&headers, 2, &rows);
     s.push('\n');
+    s += TIMING_NOTE;
     for r in &runs {
         figure(
             &mut s,
@@ -456,6 +460,7 @@ fn table_2(results: &Results) -> Result<Section, String> {
             let _ = writeln!(s, "{}: {}.\n", run.algorithm, run.outcome_detail);
         }
     }
+    s += TIMING_NOTE;
     figure(
         &mut s,
         "single-discrete: proposed vs APF vs RRT",
