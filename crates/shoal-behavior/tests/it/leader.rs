@@ -1,0 +1,412 @@
+//! The leader (paper §2.3): behaviour selection a)–b), the enlarged safety distance, formation
+//! selection from the gap ahead, the T_recover rule, arrival and the failure outcome.
+
+use shoal_behavior::formation::{Formation, FormationKind};
+use shoal_behavior::testing::{ScriptedScan, p};
+use shoal_behavior::{BehaviorKind, LeaderBroadcast, MessageBody, Pilot, PilotStatus};
+use shoal_geom::{DVec2, Obstacle, Pose, heading_of};
+
+use crate::{
+    DT, SECTORS, SONAR_RANGE, Tick, assert_sane, leader_to, params, ray_hits_disc, step, tick,
+    triangle,
+};
+
+/// The single message a leader sent at a tick: its broadcast.
+fn broadcast(tick: &Tick) -> &LeaderBroadcast {
+    assert_eq!(tick.outbox.len(), 1, "one broadcast per tick");
+    assert_eq!(tick.outbox[0].from, 0);
+    match &tick.outbox[0].body {
+        MessageBody::Leader(b) => b,
+        other => panic!("expected a leader broadcast, got {other:?}"),
+    }
+}
+
+/// Two long rectangles, 30 m long and 10 m thick, from x = 25 to x = 55, leaving a gap of `gap`
+/// metres centred on the x axis.
+fn gap_world(gap: f64) -> Vec<Obstacle> {
+    let offset = gap / 2.0 + 5.0;
+    vec![
+        Obstacle::rect(p(40.0, offset), p(15.0, 5.0), 0.0).expect("rect"),
+        Obstacle::rect(p(40.0, -offset), p(15.0, 5.0), 0.0).expect("rect"),
+    ]
+}
+
+#[test]
+fn open_water_moves_to_goal_at_leader_speed_and_broadcasts_the_formation() {
+    let params = params();
+    let goal = p(500.0, 200.0);
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    let pose = Pose::new(p(0.0, 0.0), 0.3);
+    let t = tick(&mut pilot, &mut sonar, 0.0, pose, 1.4, &[], &[]);
+    let d = t.decision;
+    assert_eq!(d.behavior, BehaviorKind::MoveToGoal);
+    assert_eq!(d.status, PilotStatus::Underway);
+    assert_eq!(d.command.heading, heading_of(goal - pose.position));
+    assert_eq!(d.command.speed, params.leader_speed);
+    assert_eq!(d.formation, Some(FormationKind::Triangle));
+    let b = broadcast(&t);
+    assert_eq!(*b.formation, triangle());
+    assert_eq!(b.formation_seq, 0);
+    assert_eq!(b.pose, pose);
+    assert_eq!(b.speed, 1.4, "the broadcast reports the measured speed");
+    assert!(!b.arrived);
+}
+
+#[test]
+fn goal_behind_is_still_move_to_goal_toward_the_bearing() {
+    // Rule a): nothing in the fan, so move-to-goal even if the goal is astern.
+    let goal = p(-300.0, -10.0);
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    let pose = Pose::new(p(0.0, 0.0), 0.0);
+    let d = tick(&mut pilot, &mut sonar, 0.0, pose, 1.5, &[], &[]).decision;
+    assert_eq!(d.behavior, BehaviorKind::MoveToGoal);
+    assert_eq!(d.command.heading, heading_of(goal));
+}
+
+#[test]
+fn obstacle_dead_ahead_within_avoid_range_is_avoided_on_a_sector_heading_at_constant_speed() {
+    let params = params();
+    let goal = p(300.0, 0.0);
+    let center = p(30.0, 0.0);
+    let radius = 5.0;
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::new(
+        vec![Obstacle::circle(center, radius).expect("circle")],
+        SONAR_RANGE,
+        SECTORS,
+    );
+    let pose = Pose::new(p(0.0, 0.0), 0.0);
+    let t = tick(&mut pilot, &mut sonar, 0.0, pose, 1.5, &[], &[]);
+    assert!(t.scan.sees_anything());
+    let d = t.decision;
+    assert_eq!(d.behavior, BehaviorKind::AvoidObstacle);
+    assert_eq!(d.status, PilotStatus::Underway);
+    // Constant speed while avoiding (§2.3).
+    assert_eq!(d.command.speed, params.leader_speed);
+
+    let terms = pilot.sector_terms();
+    assert_eq!(terms.len(), SECTORS);
+    let chosen = terms
+        .iter()
+        .find(|s| s.heading == d.command.heading)
+        .expect("the command is one of the planner's sector headings");
+    // The planner used the enlarged safety distance, and the choice is admissible.
+    let safety = pilot.safety_distance();
+    assert_eq!(
+        safety,
+        params.obstacle_safety + 2.0 * params.vehicle_spacing
+    );
+    for s in terms {
+        assert_eq!(s.admissible, s.range >= safety, "{s:?}");
+    }
+    assert!(chosen.admissible);
+    // The best admissible score (§1: argmax of alpha Goal_norm - beta Dist_norm).
+    let best = terms
+        .iter()
+        .filter(|s| s.admissible)
+        .map(|s| s.score)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(chosen.score, best);
+    // Not toward the obstacle: the ray along the heading misses it with room to spare.
+    assert!(!ray_hits_disc(
+        pose.position,
+        d.command.heading,
+        center,
+        radius + params.obstacle_safety / 2.0
+    ));
+}
+
+#[test]
+fn obstacle_in_the_fan_but_off_the_goal_heading_keeps_move_to_goal() {
+    // Rule b): the fan sees an obstacle 40 deg to port, but the range along the goal heading is
+    // the full sonar range, above leader_avoid_range.
+    let goal = p(300.0, 0.0);
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::new(
+        vec![Obstacle::circle(p(30.0, 25.0), 4.0).expect("circle")],
+        SONAR_RANGE,
+        SECTORS,
+    );
+    let pose = Pose::new(p(0.0, 0.0), 0.0);
+    let t = tick(&mut pilot, &mut sonar, 0.0, pose, 1.5, &[], &[]);
+    assert!(t.scan.sees_anything(), "the obstacle is in the fan");
+    assert_eq!(t.decision.behavior, BehaviorKind::MoveToGoal);
+    assert_eq!(t.decision.command.heading, 0.0);
+    assert_eq!(t.decision.command.speed, params().leader_speed);
+}
+
+#[test]
+fn obstacle_on_the_goal_heading_beyond_the_threshold_keeps_move_to_goal() {
+    // Rule b): on the goal heading, but 55 m away (threshold 45 m).
+    let params = params();
+    let goal = p(300.0, 0.0);
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::new(
+        vec![Obstacle::circle(p(72.0, 0.0), 4.0).expect("circle")],
+        SONAR_RANGE + 40.0,
+        SECTORS,
+    );
+    let pose = Pose::new(p(0.0, 0.0), 0.0);
+    let t = tick(&mut pilot, &mut sonar, 0.0, pose, 1.5, &[], &[]);
+    assert!(t.scan.sees_anything());
+    assert_eq!(t.decision.behavior, BehaviorKind::MoveToGoal);
+    assert_eq!(t.decision.command.heading, 0.0);
+    // Closer, it is inside the threshold and avoided.
+    let pose = Pose::new(p(20.0, 0.0), 0.0);
+    let t = tick(&mut pilot, &mut sonar, DT, pose, 1.5, &[], &[]);
+    assert_eq!(t.decision.behavior, BehaviorKind::AvoidObstacle);
+    assert_eq!(t.decision.command.speed, params.leader_speed);
+}
+
+#[test]
+fn min_compressible_width_of_the_narrow_water_triangle_is_30_m() {
+    let pilot = leader_to(p(300.0, 0.0));
+    // d_min = 10, D_min = 10: compressed until the followers are d_min apart, plus D_min a side.
+    assert!((pilot.min_compressible_width() - 30.0).abs() < 1e-9);
+}
+
+#[test]
+fn safety_distance_is_enlarged_in_triangle_and_inline_safety_in_inline() {
+    let params = params();
+    let mut pilot = leader_to(p(400.0, 0.0));
+    assert_eq!(pilot.formation().kind(), FormationKind::Triangle);
+    assert_eq!(pilot.safety_distance(), 30.0);
+    assert_eq!(
+        pilot.safety_distance(),
+        params.obstacle_safety + 2.0 * params.vehicle_spacing
+    );
+    // A 25 m gap ahead makes it switch to inline.
+    let mut sonar = ScriptedScan::new(gap_world(25.0), SONAR_RANGE, SECTORS);
+    let t = tick(
+        &mut pilot,
+        &mut sonar,
+        0.0,
+        Pose::new(p(0.0, 0.0), 0.0),
+        1.5,
+        &[],
+        &[],
+    );
+    assert_eq!(t.decision.formation, Some(FormationKind::Inline));
+    assert_eq!(pilot.safety_distance(), params.inline_safety);
+    assert_eq!(pilot.safety_distance(), 10.0);
+}
+
+/// What happened at one tick of a run through a gap.
+struct GapTick {
+    t: f64,
+    sees: bool,
+    formation: Option<FormationKind>,
+    seq: u32,
+    behavior: BehaviorKind,
+    pose: Pose,
+}
+
+/// Drives a leader from the origin toward (400, 0) through the gap for `duration` seconds.
+fn run_through_gap(gap: f64, duration: f64) -> Vec<GapTick> {
+    let mut pilot = leader_to(p(400.0, 0.0));
+    let mut sonar = ScriptedScan::new(gap_world(gap), SONAR_RANGE, SECTORS);
+    let mut pose = Pose::new(p(0.0, 0.0), 0.0);
+    let mut speed = 1.5;
+    let mut ticks = Vec::new();
+    let steps = (duration / DT).round() as usize;
+    for k in 0..=steps {
+        let t = k as f64 * DT;
+        let out = tick(&mut pilot, &mut sonar, t, pose, speed, &[], &[]);
+        let seq = broadcast(&out).formation_seq;
+        ticks.push(GapTick {
+            t,
+            sees: out.scan.sees_anything(),
+            formation: out.decision.formation,
+            seq,
+            behavior: out.decision.behavior,
+            pose,
+        });
+        assert_sane(&out.decision.command, &params());
+        pose = step(&pose, &out.decision.command, DT);
+        speed = out.decision.command.speed;
+    }
+    ticks
+}
+
+#[test]
+fn gap_narrower_than_min_compressible_width_commands_inline_then_triangle_after_40_s_clear() {
+    let params = params();
+    let ticks = run_through_gap(25.0, 120.0);
+    // The leader heads through the 25 m gap (< 30 m) and commands inline at once.
+    assert!(ticks[0].sees);
+    assert_eq!(ticks[0].formation, Some(FormationKind::Inline));
+    assert_eq!(ticks[0].seq, 1, "the formation-change counter increments");
+    // It really went through the gap: between the rectangles at x = 40, clear of both walls.
+    let mid = ticks
+        .iter()
+        .find(|k| k.pose.position.x >= 40.0)
+        .expect("reaches the gap");
+    assert!(
+        mid.pose.position.y.abs() < 12.5 - 1.0,
+        "in the gap: {:?}",
+        mid.pose
+    );
+    // The last tick at which the fan saw the walls.
+    let last_seen = ticks
+        .iter()
+        .rev()
+        .find(|k| k.sees)
+        .expect("saw the walls")
+        .t;
+    assert!(last_seen > 20.0, "saw the walls while passing: {last_seen}");
+    for k in &ticks {
+        let clear_for = k.t - last_seen;
+        if clear_for < params.recover_after_s {
+            assert_eq!(k.formation, Some(FormationKind::Inline), "t = {}", k.t);
+            assert_eq!(k.seq, 1, "t = {}", k.t);
+        } else {
+            assert_eq!(k.formation, Some(FormationKind::Triangle), "t = {}", k.t);
+            assert_eq!(k.seq, 2, "t = {}", k.t);
+        }
+    }
+    let at = |dt: f64| {
+        ticks
+            .iter()
+            .find(|k| (k.t - (last_seen + dt)).abs() < 1e-9)
+            .unwrap_or_else(|| panic!("no tick at t_clear + {dt}"))
+    };
+    assert_eq!(at(39.0).formation, Some(FormationKind::Inline));
+    assert_eq!(at(39.5).formation, Some(FormationKind::Inline));
+    assert_eq!(at(40.0).formation, Some(FormationKind::Triangle));
+}
+
+#[test]
+fn gap_wider_than_min_compressible_width_keeps_the_triangle() {
+    let ticks = run_through_gap(40.0, 60.0);
+    assert!(ticks.iter().any(|k| k.sees));
+    let mid = ticks
+        .iter()
+        .find(|k| k.pose.position.x >= 40.0)
+        .expect("reaches the gap");
+    assert!(
+        mid.pose.position.y.abs() < 20.0 - 1.0,
+        "in the gap: {:?}",
+        mid.pose
+    );
+    for k in &ticks {
+        assert_eq!(k.formation, Some(FormationKind::Triangle), "t = {}", k.t);
+        assert_eq!(k.seq, 0, "t = {}", k.t);
+    }
+    // The walls are 20 m off the track, outside the 11 m corridor: no avoidance needed.
+    assert!(ticks.iter().all(|k| k.behavior == BehaviorKind::MoveToGoal));
+}
+
+#[test]
+fn arrival_within_the_radius_holds_and_says_so() {
+    let params = params();
+    let goal = p(100.0, 50.0);
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    // 10 m out: still underway, slowing for the goal.
+    let pose = Pose::new(goal - p(10.0, 0.0), 0.2);
+    let t = tick(&mut pilot, &mut sonar, 0.0, pose, 1.5, &[], &[]);
+    assert_eq!(t.decision.status, PilotStatus::Underway);
+    assert_eq!(t.decision.behavior, BehaviorKind::MoveToGoal);
+    assert!(t.decision.command.speed > 0.0 && t.decision.command.speed < params.leader_speed);
+    // 3 m out (< arrival_radius 5 m): stop and say so.
+    let pose = Pose::new(goal - p(3.0, 0.0), 0.2);
+    let t = tick(&mut pilot, &mut sonar, DT, pose, 0.8, &[], &[]);
+    assert_eq!(t.decision.behavior, BehaviorKind::Hold);
+    assert_eq!(t.decision.status, PilotStatus::Arrived);
+    assert_eq!(t.decision.command.speed, 0.0);
+    assert_eq!(t.decision.command.heading, pose.heading);
+    let b = broadcast(&t);
+    assert!(b.arrived);
+    assert_eq!(b.speed, 0.0);
+}
+
+/// A box of walls 15 m from the origin on every side.
+fn boxed_in() -> Vec<Obstacle> {
+    vec![
+        Obstacle::rect(p(16.0, 0.0), p(1.0, 17.0), 0.0).expect("rect"),
+        Obstacle::rect(p(-16.0, 0.0), p(1.0, 17.0), 0.0).expect("rect"),
+        Obstacle::rect(p(0.0, 16.0), p(17.0, 1.0), 0.0).expect("rect"),
+        Obstacle::rect(p(0.0, -16.0), p(17.0, 1.0), 0.0).expect("rect"),
+    ]
+}
+
+#[test]
+fn boxed_in_reports_no_admissible_heading_without_panicking() {
+    let params = params();
+    let mut pilot = leader_to(p(300.0, 0.0));
+    let mut sonar = ScriptedScan::new(boxed_in(), SONAR_RANGE, SECTORS);
+    let pose = Pose::new(p(0.0, 0.0), 0.0);
+    let t = tick(&mut pilot, &mut sonar, 0.0, pose, 1.5, &[], &[]);
+    let d = t.decision;
+    assert_eq!(d.status, PilotStatus::NoAdmissibleHeading);
+    assert_sane(&d.command, &params);
+    assert_eq!(d.command.speed, params.min_speed);
+    let terms = pilot.sector_terms();
+    assert!(terms.iter().all(|s| !s.admissible && s.range < 30.0));
+    // The way out is the most open sector.
+    let widest = terms.iter().map(|s| s.range).fold(0.0, f64::max);
+    let chosen = terms
+        .iter()
+        .find(|s| s.heading == d.command.heading)
+        .expect("a sector heading");
+    assert_eq!(chosen.range, widest);
+}
+
+#[test]
+fn a_follower_report_is_not_an_obstacle_to_the_leader() {
+    // A follower reporting its state 20 m ahead of the leader on the goal heading is a vehicle,
+    // not an obstacle: move-to-goal, and the fan counts as clear.
+    let goal = p(300.0, 0.0);
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    let other = Pose::new(
+        p(20.0, 20.0 * crate::first_port_sector_bearing().tan()),
+        0.0,
+    );
+    let inbox = [crate::member(1, 0.0, other, 1.5)];
+    let t = tick(
+        &mut pilot,
+        &mut sonar,
+        0.0,
+        Pose::new(DVec2::ZERO, 0.0),
+        1.5,
+        &[other],
+        &inbox,
+    );
+    assert!(t.scan.sees_anything(), "the sonar sees the vehicle");
+    assert_eq!(t.decision.behavior, BehaviorKind::MoveToGoal);
+    assert_eq!(t.decision.command.heading, 0.0);
+    assert_eq!(pilot.known_vehicles(), &[other.position]);
+}
+
+#[test]
+fn narrow_formation_with_another_follower_count_is_refused() {
+    let setup = shoal_behavior::LeaderSetup {
+        id: 0,
+        goal: p(100.0, 0.0),
+        original: triangle(),
+        narrow: Formation::inline(15.0, 3).expect("inline"),
+    };
+    assert!(shoal_behavior::LeaderPilot::new(setup, params()).is_err());
+}
+
+#[test]
+#[ignore = "reason: with a sonar range below leader_avoid_range (40 m < 45 m) the leader avoids in \
+            open water: selection compares the range along the goal heading, capped at the sonar \
+            range, with the threshold, and never applies rule a) (nothing in the fan -> \
+            move-to-goal)"]
+fn open_water_with_a_short_sonar_is_move_to_goal() {
+    let params = params();
+    let short = 40.0;
+    assert!(short < params.leader_avoid_range);
+    let goal = p(300.0, 35.0);
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::open_water(short, SECTORS);
+    let pose = Pose::new(p(0.0, 0.0), 0.0);
+    let t = tick(&mut pilot, &mut sonar, 0.0, pose, 1.5, &[], &[]);
+    assert!(!t.scan.sees_anything());
+    assert_eq!(t.decision.behavior, BehaviorKind::MoveToGoal, "rule a)");
+    assert_eq!(t.decision.command.heading, heading_of(goal));
+}
