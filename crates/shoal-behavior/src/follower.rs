@@ -259,6 +259,9 @@ impl Pilot for FollowerPilot {
         let range = |view: &ObstacleView, heading: f64| {
             view.range_along(pose.position, heading, half_width, max_range)
         };
+        // Blocked: an obstacle found along the heading, nearer than the threshold.
+        let avoid_range = self.params.follower_avoid_range;
+        let blocked = |r: f64| r < max_range && r < avoid_range;
         let toward_slot = Command {
             speed: track_speed,
             heading: target_heading,
@@ -275,13 +278,13 @@ impl Pilot for FollowerPilot {
             } else if self.reforming && range(&self.view, heading_of(to_target)) >= rho {
                 (toward_slot, BehaviorKind::Reform)
             } else if ahead || !aligned {
-                if range(&self.view, target_heading) < self.params.follower_avoid_range {
+                if blocked(range(&self.view, target_heading)) {
                     avoid_toward = Some(target_heading);
                     (toward_slot, BehaviorKind::AvoidObstacle)
                 } else {
                     (toward_slot, BehaviorKind::MoveToGoal)
                 }
-            } else if range(&self.view, pose.heading) < self.params.follower_avoid_range {
+            } else if blocked(range(&self.view, pose.heading)) {
                 avoid_toward = Some(pose.heading);
                 (
                     Command {
@@ -340,7 +343,7 @@ impl Pilot for FollowerPilot {
         }
         // Keep apart from the other vehicles, but never by turning toward an obstacle: if the
         // separated heading has less room than the chosen one, keep the heading and take only
-        // the slower speed. While avoiding an obstacle the vehicle keeps steerage way.
+        // the slower speed.
         let separated = keep_apart(
             pose.position,
             command,
@@ -348,7 +351,7 @@ impl Pilot for FollowerPilot {
             self.params.vehicle_spacing,
             self.params.max_speed,
         );
-        let mut adjusted = if separated.heading == command.heading
+        let adjusted = if separated.heading == command.heading
             || range(&self.view, separated.heading)
                 >= range(&self.view, command.heading).min(self.params.follower_avoid_range)
         {
@@ -359,9 +362,6 @@ impl Pilot for FollowerPilot {
                 heading: command.heading,
             }
         };
-        if avoid_toward.is_some() {
-            adjusted.speed = adjusted.speed.max(self.params.avoid_min_speed);
-        }
         command = adjusted;
         Decision {
             command,

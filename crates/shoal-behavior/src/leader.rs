@@ -176,7 +176,11 @@ impl Pilot for LeaderPilot {
             let range_to_goal =
                 self.view
                     .range_along(pose.position, goal_heading, half_width, max_range);
-            if range_to_goal >= self.params.leader_avoid_range.min(rho) {
+            // Free travel equal to the sonar range means nothing was found at all (rule a), even
+            // if the sonar reaches less far than the threshold.
+            let clear = range_to_goal >= max_range
+                || range_to_goal >= self.params.leader_avoid_range.min(rho);
+            if clear {
                 (
                     Command {
                         speed,

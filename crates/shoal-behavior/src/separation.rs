@@ -3,7 +3,7 @@
 //! capped, the heading kept, so separation never fights the obstacle avoidance for the helm.
 //! Only inside d_min is the vehicle pushed away, which turns it.
 
-use shoal_geom::{DVec2, heading_of, heading_vector};
+use shoal_geom::{DVec2, heading_of, heading_vector, wrap_angle};
 
 use crate::Command;
 
@@ -23,40 +23,60 @@ pub fn keep_apart(
     max_speed: f64,
 ) -> Command {
     let guard = GUARD_FACTOR * spacing;
-    let dir = heading_vector(command.heading);
-    let mut speed = command.speed;
+    // The speed allowed along `heading`: closing on anyone inside the guard is capped.
+    let capped = |heading: f64| {
+        let dir = heading_vector(heading);
+        let mut speed = command.speed;
+        for &other in others {
+            let offset = position - other;
+            let distance = offset.length();
+            if distance >= guard || distance == 0.0 {
+                continue;
+            }
+            let closing_per_speed = -dir.dot(offset / distance);
+            if closing_per_speed > 0.0 {
+                let allowed = (max_speed * (distance - spacing) / (guard - spacing)).max(0.0);
+                speed = speed.min(allowed / closing_per_speed);
+            }
+        }
+        speed
+    };
+    let mut heading = command.heading;
+    let mut speed = capped(heading);
+    // Nearly stopped by a vehicle ahead: give way to starboard, as the rules of the road have
+    // it. Both vehicles of a head-on meeting turn the same way, so they pass instead of waiting
+    // for each other forever.
+    if speed < 0.5 * command.speed {
+        let starboard = wrap_angle(heading - GIVE_WAY_TURN);
+        let speed_starboard = capped(starboard);
+        if speed_starboard > speed {
+            heading = starboard;
+            speed = speed_starboard;
+        }
+    }
     let mut push = DVec2::ZERO;
     for &other in others {
         let offset = position - other;
         let distance = offset.length();
-        if distance >= guard || distance == 0.0 {
-            continue;
-        }
-        let away = offset / distance;
-        let closing_per_speed = -dir.dot(away);
-        if closing_per_speed > 0.0 {
-            let allowed = (max_speed * (distance - spacing) / (guard - spacing)).max(0.0);
-            speed = speed.min(allowed / closing_per_speed);
-        }
-        if distance < spacing {
-            push += away * (max_speed * (spacing - distance) / spacing);
+        if distance < spacing && distance > 0.0 {
+            push += offset / distance * (max_speed * (spacing - distance) / spacing);
         }
     }
     if push == DVec2::ZERO {
-        return Command {
-            speed,
-            heading: command.heading,
-        };
+        return Command { speed, heading };
     }
-    let velocity = dir * speed + push;
+    let velocity = heading_vector(heading) * speed + push;
     let speed = velocity.length().min(max_speed);
     let heading = if speed > 1e-6 {
         heading_of(velocity)
     } else {
-        command.heading
+        heading
     };
     Command { speed, heading }
 }
+
+/// How far a vehicle turns to starboard to give way, rad (30 deg).
+pub const GIVE_WAY_TURN: f64 = std::f64::consts::FRAC_PI_6;
 
 #[cfg(test)]
 mod tests {
@@ -113,6 +133,22 @@ mod tests {
             2.5,
         );
         assert_eq!(c.speed, 2.0);
+    }
+
+    #[test]
+    fn head_on_gives_way_to_starboard() {
+        let c = keep_apart(
+            DVec2::ZERO,
+            Command {
+                speed: 1.5,
+                heading: 0.0,
+            },
+            &[DVec2::new(10.5, 0.0)],
+            10.0,
+            2.5,
+        );
+        assert!((c.heading + GIVE_WAY_TURN).abs() < 1e-12);
+        assert!(c.speed > 0.0);
     }
 
     #[test]

@@ -53,7 +53,13 @@ impl Hull {
         if points.is_empty() || points.iter().any(|p| !p.is_finite()) {
             return None;
         }
-        if points.len() >= 3 {
+        // parry's hull routine refuses a cloud of coincident points (as a ping from inside a
+        // hull gives): only hand it points that span something.
+        let spread = points
+            .iter()
+            .map(|p| p.distance_squared(points[0]))
+            .fold(0.0, f64::max);
+        if points.len() >= 3 && spread > 1e-12 {
             let mut vertices = convex_hull(points);
             vertices.dedup();
             // Keep nearly collinear vertices: dropping one would leave a return outside the hull.

@@ -657,9 +657,6 @@ fn converging_followers_keep_d_min_apart() {
 }
 
 #[test]
-#[ignore = "reason: two followers crossing in exact mirror symmetry deadlock: they stop 10 m \
-            apart (d_min) with a commanded speed of 0 while in move-to-goal, and never reach \
-            their slots; 0.1 m of asymmetry resolves it"]
 fn mirror_symmetric_crossing_followers_do_not_deadlock() {
     let params = params();
     let (_, remaining) = crossing_run(true, [p(50.0, -12.0), p(50.0, 12.0)]);

@@ -393,10 +393,6 @@ fn narrow_formation_with_another_follower_count_is_refused() {
 }
 
 #[test]
-#[ignore = "reason: with a sonar range below leader_avoid_range (40 m < 45 m) the leader avoids in \
-            open water: selection compares the range along the goal heading, capped at the sonar \
-            range, with the threshold, and never applies rule a) (nothing in the fan -> \
-            move-to-goal)"]
 fn open_water_with_a_short_sonar_is_move_to_goal() {
     let params = params();
     let short = 40.0;

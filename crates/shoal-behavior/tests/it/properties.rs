@@ -182,9 +182,6 @@ proptest! {
 }
 
 #[test]
-#[ignore = "reason: a ping from inside an obstacle panics in shoal-geom perception: every beam \
-            returns at range 0, so Hull::from_points gets >= 3 coincident points and parry's \
-            convex_hull panics ('Failed to build the 2d convex hull of this point cloud')"]
 fn a_ping_from_inside_an_obstacle_does_not_panic() {
     // A vehicle that has collided (the simulator counts collisions and runs on) must still get a
     // scan and a decision.
@@ -208,9 +205,6 @@ fn a_ping_from_inside_an_obstacle_does_not_panic() {
 }
 
 #[test]
-#[ignore = "reason: a follower on top of its leader (a collision) panics in shoal-geom \
-            perception: the sonar origin is inside the leader's hull, every beam returns at \
-            range 0 and Hull::from_points hands coincident points to parry's convex_hull"]
 fn a_follower_on_top_of_its_leader_does_not_panic() {
     let params = params();
     let leader = ScriptedLeader::new(Pose::new(p(0.0, 0.0), 0.0), 1.5, triangle());
@@ -229,8 +223,6 @@ fn a_follower_on_top_of_its_leader_does_not_panic() {
 }
 
 #[test]
-#[ignore = "reason: shoal_geom::Hull::from_points panics (inside parry's convex_hull) on three \
-            or more coincident points instead of returning a point hull"]
 fn coincident_returns_make_a_point_hull() {
     let hull = shoal_geom::Hull::from_points(&[p(1.0, 2.0); 3]).expect("finite points");
     assert_eq!(hull.vertices(), &[p(1.0, 2.0)]);
