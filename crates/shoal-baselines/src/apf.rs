@@ -33,10 +33,12 @@ pub struct ApfParams {
     /// d_att: within this distance of the attractor the attraction falls linearly to zero
     /// (quadratic well), beyond it is constant (conic), m (typical 10).
     pub attract_distance: f64,
-    /// k_rep: the obstacle repulsion gain, force units x m^3 (typical 2000: one point at 10 m
-    /// with rho0 = 20 m pushes with the far-field attraction's magnitude).
+    /// k_rep: the obstacle repulsion gain, force units x m^3 (typical 67500: heading straight
+    /// at one obstacle point, repulsion and attraction balance at D_min + R_turn = 30 m, where a
+    /// U-turn on the 20 m turning radius still keeps D_min = 10 m; see docs/algorithm.md).
     pub k_rep: f64,
-    /// rho0: obstacle points farther than this do not repel, m (typical 20).
+    /// rho0: obstacle points farther than this do not repel, m (typical 50 = D_min + 2 R_turn,
+    /// a turning circle beyond the balance distance, inside the 60 m sonar range).
     pub influence: f64,
     /// Obstacle points are grouped by bearing into this many equal sectors around the vehicle
     /// and only the nearest of each repels, so a densely sampled wall does not push harder than a
@@ -84,8 +86,8 @@ impl Default for ApfParams {
             cruise_speed: 1.5,
             k_att: 1.0,
             attract_distance: 10.0,
-            k_rep: 2000.0,
-            influence: 20.0,
+            k_rep: 67500.0,
+            influence: 50.0,
             repulsion_bins: 36,
             k_rep_vehicle: 3000.0,
             vehicle_influence: 15.0,

@@ -23,7 +23,8 @@ pub use apf::{
 pub use apf_formation::ApfFormationPilot;
 pub use error::BaselineError;
 pub use rrt::{
-    RrtConfig, RrtFailure, RrtParams, RrtPilot, path_clearance, plan_rrt, segment_clearance,
+    RrtConfig, RrtFailure, RrtParams, RrtPilot, RrtTracking, path_clearance, plan_rrt,
+    segment_clearance,
 };
 pub use split::SplitPilot;
 
@@ -53,4 +54,7 @@ pub mod stuck {
     pub const RRT_GOAL_BLOCKED: &str = "rrt_goal_blocked";
     /// RRT: the vehicle is inside a perceived obstacle, so no edge can leave it.
     pub const RRT_START_BLOCKED: &str = "rrt_start_blocked";
+    /// RRT: the distance to the goal reached no new low over the progress window (the vehicle
+    /// circles or wanders without getting nearer).
+    pub const RRT_NO_PROGRESS: &str = "rrt_no_progress";
 }

@@ -249,8 +249,16 @@ pub fn plan_rrt(
             distance,
         });
     }
-    let lo = start.min(goal) - DVec2::splat(config.margin);
-    let span = start.max(goal) + DVec2::splat(config.margin) - lo;
+    // The box holds start, goal and every known obstacle, grown by the margin: a path around an
+    // obstacle wider than the start-goal box must be samplable.
+    let (lo, hi) = obstacles
+        .iter()
+        .flat_map(|h| h.vertices().iter().copied())
+        .fold((start.min(goal), start.max(goal)), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    let lo = lo - DVec2::splat(config.margin);
+    let span = hi + DVec2::splat(config.margin) - lo;
 
     let mut nodes = vec![start];
     let mut parents = vec![0usize];
@@ -412,34 +420,112 @@ impl RrtParams {
     }
 }
 
+/// How the RRT pilot follows its path and when it gives up, beside [`RrtParams`].
+///
+/// The path is tracked by carrot chasing: the vehicle steers at the point `lookahead` metres
+/// further along the path than its own projection on the edge being tracked; past the goal the
+/// path is continued along its last edge, so the goal is approached along that edge instead of
+/// being pursued as a point (which a vehicle with a 20 m turning radius orbits when it lies
+/// inside its turning circle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RrtTracking {
+    /// Carrot distance along the path ahead of the vehicle's projection, m (typical 10, the
+    /// clearance: from a point of the path the chord to the carrot stays within the planned
+    /// clearance corridor, so steering at it never cuts into a hull the path avoids).
+    pub lookahead: f64,
+    /// No-progress detection: the distance to the goal must reach a new low, at least
+    /// `min_progress` below the previous one, within this long, s (typical 180: going round a
+    /// 150 m obstacle on a tortuous path; infinite disables the test).
+    pub progress_window_s: f64,
+    /// No-progress detection: the improvement that counts as progress, m (typical 5).
+    pub min_progress: f64,
+}
+
+impl Default for RrtTracking {
+    fn default() -> Self {
+        Self {
+            lookahead: 10.0,
+            progress_window_s: 180.0,
+            min_progress: 5.0,
+        }
+    }
+}
+
+impl RrtTracking {
+    /// Checks every field.
+    pub fn validate(self) -> Result<Self, BaselineError> {
+        positive("lookahead", self.lookahead)?;
+        non_negative("min_progress", self.min_progress)?;
+        if self.progress_window_s.is_nan() || self.progress_window_s <= 0.0 {
+            return Err(BaselineError::Parameter {
+                field: "progress_window_s",
+                value: self.progress_window_s,
+                expected: "> 0 (infinite disables the test)",
+            });
+        }
+        Ok(self)
+    }
+}
+
+/// The point of segment `a`-`b` nearest to `p`, as the fraction along it (unclamped) and the
+/// segment's length.
+fn projection(p: DVec2, a: DVec2, b: DVec2) -> (f64, f64) {
+    let ab = b - a;
+    let len = ab.length();
+    if len > 1e-9 {
+        ((p - a).dot(ab) / (len * len), len)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
 /// The single-vehicle RRT pilot: plans on the perceived hulls from its position, tracks the path
-/// at constant speed, replans when the remaining path meets a newly perceived obstacle or runs
-/// out. A failed plan reports [`PilotStatus::Stuck`] with the failure's name and stops.
+/// at constant speed by carrot chasing ([`RrtTracking`]), replans when the remaining path meets a
+/// newly perceived obstacle or the vehicle has passed the goal without reaching it. A failed plan
+/// reports [`PilotStatus::Stuck`] with the failure's name and stops; so does a vehicle that gets
+/// no nearer to the goal for the progress window (`"rrt_no_progress"`, latched).
 #[derive(Debug, Clone)]
 pub struct RrtPilot {
     setup: SingleSetup,
     params: RrtParams,
+    tracking: RrtTracking,
     rng: ChaCha8Rng,
     path: Vec<DVec2>,
-    next: usize,
+    /// The edge being tracked: `path[edge]`-`path[edge + 1]`.
+    edge: usize,
     plans: usize,
     failure: Option<(f64, RrtFailure)>,
+    /// The lowest distance to the goal that counted as progress, and when.
+    best: Option<(f64, f64)>,
     arrived: bool,
+    no_progress: bool,
 }
 
 impl RrtPilot {
-    /// A pilot with validated parameters.
+    /// A pilot with validated parameters and the default [`RrtTracking`].
     pub fn new(setup: SingleSetup, params: RrtParams) -> Result<Self, BaselineError> {
+        Self::with_tracking(setup, params, RrtTracking::default())
+    }
+
+    /// A pilot with validated parameters and path tracking.
+    pub fn with_tracking(
+        setup: SingleSetup,
+        params: RrtParams,
+        tracking: RrtTracking,
+    ) -> Result<Self, BaselineError> {
         let params = params.validate()?;
         Ok(Self {
             setup: setup.validate()?,
             rng: ChaCha8Rng::seed_from_u64(params.seed),
             params,
+            tracking: tracking.validate()?,
             path: Vec::new(),
-            next: 0,
+            edge: 0,
             plans: 0,
             failure: None,
+            best: None,
             arrived: false,
+            no_progress: false,
         })
     }
 
@@ -462,10 +548,99 @@ impl RrtPilot {
     /// Whether the rest of the path (from the edge being tracked) still keeps its clearance.
     fn remaining_free(&self, position: DVec2, hulls: &[Hull]) -> bool {
         let map = Map::new(hulls, position, self.params.clearance);
-        let from = self.next.saturating_sub(1);
-        self.path[from..]
+        self.path[self.edge..]
             .windows(2)
             .all(|w| map.edge_free(w[0], w[1]))
+    }
+
+    /// Moves to the next edge while the vehicle is beyond the end of the tracked one along it,
+    /// or within `waypoint_radius` of that end, and on to a later edge within the look-ahead
+    /// that is nearer to the vehicle than the tracked one. Returns whether the vehicle is past the goal
+    /// along the last edge (with its distance from that edge's line).
+    fn advance(&mut self, position: DVec2) -> Option<f64> {
+        let last = self.path.len().checked_sub(2)?;
+        while self.edge < last {
+            let (a, b) = (self.path[self.edge], self.path[self.edge + 1]);
+            let (t, _) = projection(position, a, b);
+            if t >= 1.0 || position.distance(b) <= self.params.waypoint_radius {
+                self.edge += 1;
+            } else {
+                break;
+            }
+        }
+        // A tortuous path folds back on itself: jump to a later edge within the look-ahead that
+        // is nearer to the vehicle than the tracked one (the vehicle has cut across the fold).
+        let (t, len) = projection(position, self.path[self.edge], self.path[self.edge + 1]);
+        let mut ahead = (1.0 - t.clamp(0.0, 1.0)) * len;
+        let mut nearest = (
+            point_segment_distance(position, self.path[self.edge], self.path[self.edge + 1]),
+            self.edge,
+        );
+        for k in self.edge + 1..=last {
+            if ahead > self.tracking.lookahead {
+                break;
+            }
+            let (a, b) = (self.path[k], self.path[k + 1]);
+            let d = point_segment_distance(position, a, b);
+            if d < nearest.0 {
+                nearest = (d, k);
+            }
+            ahead += a.distance(b);
+        }
+        self.edge = nearest.1;
+        if self.edge < last {
+            return None;
+        }
+        let (a, b) = (self.path[last], self.path[last + 1]);
+        let (t, len) = projection(position, a, b);
+        (t >= 1.0 && len > 0.0).then(|| ((position - a).perp_dot(b - a) / len).abs())
+    }
+
+    /// The carrot: `lookahead` metres along the path from the vehicle's projection on the
+    /// tracked edge, continued past the goal along the last edge.
+    fn carrot(&self, position: DVec2) -> DVec2 {
+        let mut remaining = self.tracking.lookahead;
+        let mut direction = None;
+        for (k, w) in self.path.windows(2).enumerate().skip(self.edge) {
+            let (t, len) = projection(position, w[0], w[1]);
+            if len <= 0.0 {
+                continue;
+            }
+            let from = if k == self.edge {
+                t.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let rest = (1.0 - from) * len;
+            let unit = (w[1] - w[0]) / len;
+            if remaining <= rest {
+                return w[0] + unit * (from * len + remaining);
+            }
+            remaining -= rest;
+            direction = Some(unit);
+        }
+        let goal = self.path.last().copied().unwrap_or(self.setup.goal);
+        match direction {
+            Some(unit) => goal + unit * remaining,
+            None => goal,
+        }
+    }
+
+    /// Records the distance to the goal; says whether it failed to reach a new low (by
+    /// `min_progress`) within the progress window.
+    fn stalled(&mut self, now: f64, distance: f64) -> bool {
+        if !(now.is_finite() && distance.is_finite()) {
+            return false;
+        }
+        match self.best {
+            Some((d, t)) if t <= now && distance > d - self.tracking.min_progress => {
+                now - t >= self.tracking.progress_window_s
+            }
+            _ => {
+                self.best = Some((distance, now));
+                false
+            }
+        }
     }
 }
 
@@ -486,26 +661,39 @@ impl Pilot for RrtPilot {
         if rho <= self.params.arrival_radius {
             self.arrived = true;
         }
+        // Past the goal along the path's last edge, within the arrival radius of it: the vehicle
+        // went by the goal that close.
+        let past_goal = self.advance(position);
+        if past_goal.is_some_and(|off| off <= self.params.arrival_radius) {
+            self.arrived = true;
+        }
         if self.arrived {
             return hold(pose.heading, PilotStatus::Arrived, None);
         }
-        let stopped = |failure: RrtFailure| Decision {
+        let stopped = |name: &'static str| Decision {
             command: Command {
                 speed: 0.0,
                 heading: pose.heading,
             },
             behavior: BehaviorKind::Other,
-            status: PilotStatus::Stuck(failure.name()),
+            status: PilotStatus::Stuck(name),
             formation: None,
         };
+        if self.no_progress {
+            return stopped(stuck::RRT_NO_PROGRESS);
+        }
         if let Some((at, failure)) = self.failure
             && now - at < self.params.retry_s
         {
-            return stopped(failure);
+            return stopped(failure.name());
+        }
+        if self.stalled(now, rho) {
+            self.no_progress = true;
+            return stopped(stuck::RRT_NO_PROGRESS);
         }
         let hulls = observation.hulls;
         let need_plan =
-            self.next == 0 || self.next >= self.path.len() || !self.remaining_free(position, hulls);
+            self.path.len() < 2 || past_goal.is_some() || !self.remaining_free(position, hulls);
         if need_plan {
             match plan_rrt(
                 position,
@@ -520,31 +708,21 @@ impl Pilot for RrtPilot {
                         path.insert(0, position);
                     }
                     self.path = path;
-                    self.next = 1;
+                    self.edge = 0;
                     self.plans += 1;
                     self.failure = None;
                 }
                 Err(failure) => {
                     self.path.clear();
-                    self.next = 0;
+                    self.edge = 0;
                     self.failure = Some((now, failure));
-                    return stopped(failure);
+                    return stopped(failure.name());
                 }
             }
         }
-        // Pass every waypoint within reach, or that the vehicle is already beyond along its edge.
-        while self.next + 1 < self.path.len() {
-            let (prev, wp) = (self.path[self.next - 1], self.path[self.next]);
-            let passed = (position - wp).dot(wp - prev) >= 0.0;
-            if passed || position.distance(wp) <= self.params.waypoint_radius {
-                self.next += 1;
-            } else {
-                break;
-            }
-        }
-        let waypoint = self.path.get(self.next).copied().unwrap_or(self.setup.goal);
-        let heading = if waypoint.distance(position) > 1e-9 {
-            heading_of(waypoint - position)
+        let carrot = self.carrot(position);
+        let heading = if carrot.distance(position) > 1e-9 {
+            heading_of(carrot - position)
         } else {
             pose.heading
         };

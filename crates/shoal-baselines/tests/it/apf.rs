@@ -44,9 +44,10 @@ proptest! {
     #[test]
     fn repulsion_points_away_and_vanishes_outside(
         x in -100.0..100.0f64, y in -100.0..100.0f64,
-        bearing in -3.2..3.2f64, inside in 0.05..19.99f64, outside in 20.0..200.0f64,
+        bearing in -3.2..3.2f64, inside in 0.05..49.99f64, outside in 50.0..500.0f64,
     ) {
         let params = ApfParams::default();
+        prop_assert_eq!(params.influence, 50.0);
         let pos = p(x, y);
         let near = pos + heading_vector(bearing) * inside;
         for f in [

@@ -289,3 +289,130 @@ fn the_pilot_reports_no_path_and_stops() {
     }
     assert!(pilot.path().is_empty());
 }
+
+/// A vehicle that cannot turn on the spot: heading follows the command at no more than
+/// `speed / radius` rad/s (a 20 m turning radius, the REMUS 100's at full rudder).
+fn turn_limited_step(
+    pilot: &mut RrtPilot,
+    scan: &mut ScriptedScan,
+    pose: &mut Pose,
+    t: f64,
+) -> shoal_behavior::Decision {
+    const DT: f64 = 0.5;
+    const RADIUS: f64 = 20.0;
+    let (ping, hulls) = scan.ping(t, pose, &[]);
+    let d = pilot.decide(&observe(t, *pose, 1.5, &ping, &hulls, &[]), &mut Vec::new());
+    let c = d.command;
+    let max_turn = c.speed / RADIUS * DT;
+    let turn = shoal_geom::angle_diff(c.heading, pose.heading).clamp(-max_turn, max_turn);
+    let heading = pose.heading + turn;
+    *pose = Pose::new(
+        pose.position + heading_vector(heading) * c.speed * DT,
+        heading,
+    );
+    d
+}
+
+#[test]
+fn a_goal_abeam_is_reached_along_the_path_not_orbited() {
+    // The goal lies abeam, a little more than a turning circle away: the tortuous path's last
+    // waypoints turn tighter than the vehicle can, and pursuing them as points ends in an orbit
+    // round the goal. Tracking the path (and its last edge through the goal) gets there.
+    for (seed, goal) in [(0, p(0.0, 50.0)), (1, p(0.0, -45.0)), (2, p(-10.0, 45.0))] {
+        let params = RrtParams {
+            seed,
+            ..RrtParams::default()
+        };
+        let mut pilot = RrtPilot::new(SingleSetup { id: 0, goal }, params).expect("ok");
+        let mut scan = ScriptedScan::open_water(60.0, 64);
+        let mut pose = Pose::new(p(0.0, 0.0), 0.0);
+        let mut arrived_at = None;
+        for k in 0..1200 {
+            let d = turn_limited_step(&mut pilot, &mut scan, &mut pose, k as f64 * 0.5);
+            if d.status == PilotStatus::Arrived {
+                arrived_at = Some(k);
+                break;
+            }
+            assert_eq!(d.status, PilotStatus::Underway, "seed {seed}");
+        }
+        let k = arrived_at.unwrap_or_else(|| panic!("seed {seed}: never arrived"));
+        // Within 5 m of the goal: at it, or just past it along the last edge.
+        assert!(
+            pose.position.distance(goal) <= 5.0 + 1.0,
+            "seed {seed}: {} m away",
+            pose.position.distance(goal)
+        );
+        // Well under the time of a few laps of the turning circle (84 s each at 1.5 m/s).
+        assert!(k < 600, "seed {seed}: {k} decisions");
+    }
+}
+
+#[test]
+fn a_vehicle_that_circles_without_closing_in_is_reported_stuck() {
+    // Whatever it commands, this vehicle runs round a 20 m circle 100 m from the goal.
+    let goal = p(100.0, 0.0);
+    let mut pilot = RrtPilot::new(SingleSetup { id: 0, goal }, RrtParams::default()).expect("ok");
+    let mut scan = ScriptedScan::open_water(60.0, 64);
+    let window = shoal_baselines::RrtTracking::default().progress_window_s;
+    let mut stuck_at = None;
+    for k in 0..2000 {
+        let t = k as f64 * 0.5;
+        let angle = 1.5 / 20.0 * t;
+        let pose = Pose::new(
+            p(-20.0 * angle.sin(), 20.0 * angle.cos() - 20.0),
+            angle + std::f64::consts::PI,
+        );
+        let (ping, hulls) = scan.ping(t, &pose, &[]);
+        let d = pilot.decide(&observe(t, pose, 1.5, &ping, &hulls, &[]), &mut Vec::new());
+        match d.status {
+            PilotStatus::Underway => assert!(stuck_at.is_none(), "stuck is latched"),
+            PilotStatus::Stuck(name) => {
+                assert_eq!(name, "rrt_no_progress");
+                assert_eq!(d.command.speed, 0.0);
+                assert_eq!(d.command.heading, pose.heading);
+                stuck_at.get_or_insert(t);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    let t = stuck_at.expect("circling is detected");
+    // Not before the window has passed without a new low, and within one lap after it.
+    assert!(t >= window && t <= window + 84.0, "stuck at {t} s");
+}
+
+#[test]
+fn tracking_parameters_are_validated() {
+    use shoal_baselines::{BaselineError, RrtTracking};
+    let setup = SingleSetup {
+        id: 0,
+        goal: p(10.0, 0.0),
+    };
+    for (tracking, field) in [
+        (
+            RrtTracking {
+                lookahead: 0.0,
+                ..RrtTracking::default()
+            },
+            "lookahead",
+        ),
+        (
+            RrtTracking {
+                progress_window_s: f64::NAN,
+                ..RrtTracking::default()
+            },
+            "progress_window_s",
+        ),
+        (
+            RrtTracking {
+                min_progress: -1.0,
+                ..RrtTracking::default()
+            },
+            "min_progress",
+        ),
+    ] {
+        match RrtPilot::with_tracking(setup, RrtParams::default(), tracking) {
+            Err(BaselineError::Parameter { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("{field}: {other:?}"),
+        }
+    }
+}
