@@ -22,7 +22,7 @@ pub use config::{BehaviorError, BehaviorParams};
 pub use follower::{FollowerPilot, FollowerSetup};
 pub use leader::{LeaderPilot, LeaderSetup};
 pub use message::{LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate};
-pub use separation::{GUARD_FACTOR, keep_apart};
+pub use separation::{GIVE_WAY_TURN, GUARD_FACTOR, keep_apart};
 pub use view::{ObstacleView, VEHICLE_MASK_RADIUS};
 
 use shoal_formation::FormationKind;
