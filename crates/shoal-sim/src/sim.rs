@@ -8,7 +8,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use shoal_behavior::formation::FormationKind;
 use shoal_behavior::{BehaviorKind, Command, Decision, Message, Observation, Pilot, PilotStatus};
-use shoal_geom::{DVec2, HullMemory, Pose, Scan, Sonar, VehicleHull};
+use shoal_geom::{DVec2, HullMemory, Pose, Scan, Sonar, VehicleHull, World};
 use shoal_vehicle::{
     Autopilot, AutopilotGains, BodyVelocity, Current, Fossen3Dof, Kinematic, Vehicle, VehicleState,
 };
@@ -193,6 +193,12 @@ pub struct Simulation<'s> {
     samples: Vec<VehicleSample>,
     hulls_buf: Vec<VehicleHull>,
     positions_buf: Vec<DVec2>,
+    /// Every vehicle's hull at the latest observed tick, by id.
+    hulls: Vec<VehicleHull>,
+    /// Every vehicle's nearest obstacle within sonar range plus a hull length from each of its
+    /// [`probe_points`], at the latest observed tick, by id: the clearance in the samples and
+    /// the obstacle contact check both read it.
+    nearest: Vec<[Option<(usize, f64)>; 3]>,
     step: u64,
     max_steps: u64,
     hull_length: f64,
@@ -262,6 +268,8 @@ impl<'s> Simulation<'s> {
             samples: Vec::with_capacity(agents.len()),
             hulls_buf: Vec::with_capacity(agents.len()),
             positions_buf: Vec::with_capacity(agents.len()),
+            hulls: Vec::with_capacity(agents.len()),
+            nearest: Vec::with_capacity(agents.len()),
             step: 0,
             max_steps: (scenario.duration_s / dt).ceil() as u64,
             hull_length: hull.length,
@@ -331,17 +339,21 @@ impl<'s> Simulation<'s> {
     }
 
     fn sense(&mut self, t: f64) {
+        self.hulls.clear();
+        self.hulls.extend(
+            self.agents
+                .iter()
+                .map(|a| VehicleHull::at(&a.vehicle.pose(), self.hull_length, self.hull_radius)),
+        );
         for i in 0..self.agents.len() {
             self.hulls_buf.clear();
-            for (j, other) in self.agents.iter().enumerate() {
-                if j != i {
-                    self.hulls_buf.push(VehicleHull::at(
-                        &other.vehicle.pose(),
-                        self.hull_length,
-                        self.hull_radius,
-                    ));
-                }
-            }
+            self.hulls_buf.extend(
+                self.hulls
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, h)| *h),
+            );
             let agent = &mut self.agents[i];
             let pose = agent.vehicle.pose();
             self.sonar.scan_into(
@@ -406,16 +418,22 @@ impl<'s> Simulation<'s> {
         decided: bool,
     ) {
         let range = self.scenario.sonar.max_range;
+        let reach = range + self.hull_length;
         self.samples.clear();
+        self.hulls.clear();
+        self.nearest.clear();
         for (spec, agent) in self.scenario.vehicles.iter().zip(&self.agents) {
             let state = agent.vehicle.state();
             let hull = VehicleHull::at(&state.pose, self.hull_length, self.hull_radius);
-            let clearance = [hull.stern, (hull.stern + hull.bow) * 0.5, hull.bow]
+            let nearest = nearest_each(&self.scenario.world, &probe_points(&hull), reach);
+            let clearance = nearest
                 .iter()
-                .filter_map(|p| self.scenario.world.nearest(*p, range + self.hull_length))
-                .map(|(_, d)| d)
-                .fold(range + self.hull_length, f64::min)
+                .flatten()
+                .map(|&(_, d)| d)
+                .fold(reach, f64::min)
                 - self.hull_radius;
+            self.hulls.push(hull);
+            self.nearest.push(nearest);
             self.samples.push(VehicleSample {
                 id: spec.id,
                 role: spec.role,
@@ -438,14 +456,20 @@ impl<'s> Simulation<'s> {
         });
     }
 
+    /// Ground-truth contact, trapped vehicles, arrival and timeout, from the hulls and nearest
+    /// obstacles that [`Simulation::observe`] just found for the current poses. An obstacle is
+    /// touched when it lies within the hull radius of a probe point: the nearest one within the
+    /// larger reach is then also the nearest within the radius.
     fn check_outcome(&self, t: f64) -> Option<Outcome> {
-        let world = &self.scenario.world;
-        for (i, agent) in self.agents.iter().enumerate() {
-            let hull = VehicleHull::at(&agent.vehicle.pose(), self.hull_length, self.hull_radius);
-            for p in [hull.stern, (hull.stern + hull.bow) * 0.5, hull.bow] {
-                if let Some((id, d)) = world.nearest(p, self.hull_radius)
-                    && d <= self.hull_radius
-                {
+        // Two hulls whose centres are farther apart than a hull's length (both half centre lines
+        // and both radii) plus a centimetre for rounding cannot touch: the exact segment distance
+        // is only computed for pairs nearer than that.
+        let half = (0.5 * self.hull_length - self.hull_radius).max(0.0);
+        let contact_reach = 2.0 * (half + self.hull_radius) + 0.01;
+        let contact_reach2 = contact_reach * contact_reach;
+        for (i, (hull, nearest)) in self.hulls.iter().zip(&self.nearest).enumerate() {
+            for &(id, d) in nearest.iter().flatten() {
+                if d <= self.hull_radius {
                     return Some(Outcome::Collision {
                         time_s: t,
                         vehicle: i,
@@ -453,10 +477,11 @@ impl<'s> Simulation<'s> {
                     });
                 }
             }
-            for (j, other) in self.agents.iter().enumerate().skip(i + 1) {
-                let h2 = VehicleHull::at(&other.vehicle.pose(), self.hull_length, self.hull_radius);
-                if segment_distance(hull.stern, hull.bow, h2.stern, h2.bow)
-                    <= 2.0 * self.hull_radius
+            let center = (hull.stern + hull.bow) * 0.5;
+            for (j, h2) in self.hulls.iter().enumerate().skip(i + 1) {
+                if center.distance_squared((h2.stern + h2.bow) * 0.5) <= contact_reach2
+                    && segment_distance(hull.stern, hull.bow, h2.stern, h2.bow)
+                        <= 2.0 * self.hull_radius
                 {
                     return Some(Outcome::Collision {
                         time_s: t,
@@ -501,6 +526,36 @@ impl<'s> Simulation<'s> {
     pub fn comms_counts(&self) -> (u64, u64) {
         (self.comms.sent(), self.comms.lost())
     }
+}
+
+/// Where a hull's ground-truth clearance and contact are checked: stern, middle, bow.
+fn probe_points(hull: &VehicleHull) -> [DVec2; 3] {
+    [hull.stern, (hull.stern + hull.bow) * 0.5, hull.bow]
+}
+
+/// For each point, the nearest obstacle within `max_distance`, `(id, distance)`: the answer of
+/// [`World::nearest`] for each, ties included (the broad phase visits candidates in the same
+/// order whatever the query box), from one broad-phase query around all the points.
+fn nearest_each(
+    world: &World,
+    points: &[DVec2; 3],
+    max_distance: f64,
+) -> [Option<(usize, f64)>; 3] {
+    let lo = points[0].min(points[1]).min(points[2]);
+    let hi = points[0].max(points[1]).max(points[2]);
+    // A square holding each point's own query square (half-side `max_distance`), with a hair
+    // to spare for rounding: extra candidates are farther than `max_distance` and filtered out.
+    let half = max_distance + 0.5 * (hi - lo).max_element() + 1e-6;
+    let mut best = [None; 3];
+    world.for_each_near((lo + hi) * 0.5, half, |id, obstacle| {
+        for (p, b) in points.iter().zip(&mut best) {
+            let d = obstacle.distance_to_point(*p);
+            if d <= max_distance && b.is_none_or(|(_, bd): (usize, f64)| d < bd) {
+                *b = Some((id, d));
+            }
+        }
+    });
+    best
 }
 
 /// Minimum distance between segments ab and cd.
