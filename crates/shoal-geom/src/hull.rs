@@ -24,6 +24,8 @@ enum HullShape {
 pub struct Hull {
     vertices: Vec<DVec2>,
     shape: HullShape,
+    /// A circle containing the hull (centre, radius), for cheap rejection.
+    bound: (DVec2, f64),
 }
 
 /// The two tangent headings from a point to a hull.
@@ -73,10 +75,7 @@ impl Hull {
                 && let Some(poly) = ConvexPolygon::from_convex_polyline_unmodified(vertices)
             {
                 let vertices = poly.points().to_vec();
-                return Some(Self {
-                    vertices,
-                    shape: HullShape::Polygon(poly),
-                });
+                return Some(Self::with_bound(vertices, HullShape::Polygon(poly)));
             }
         }
         // Collinear (or one or two points): the segment between the two extreme inputs. They are
@@ -100,13 +99,31 @@ impl Hull {
         let vertices = if lo == hi { vec![lo] } else { vec![lo, hi] };
         if vertices.len() == 2 {
             let shape = HullShape::Segment(Segment::new(vertices[0], vertices[1]));
-            return Some(Self { vertices, shape });
+            return Some(Self::with_bound(vertices, shape));
         }
         let p = vertices[0];
-        Some(Self {
-            vertices: vec![p],
-            shape: HullShape::Point(Ball::new(Self::POINT_RADIUS), Iso::from_translation(p)),
-        })
+        Some(Self::with_bound(
+            vec![p],
+            HullShape::Point(Ball::new(Self::POINT_RADIUS), Iso::from_translation(p)),
+        ))
+    }
+
+    fn with_bound(vertices: Vec<DVec2>, shape: HullShape) -> Self {
+        let center = vertices.iter().copied().sum::<DVec2>() / vertices.len() as f64;
+        let radius = vertices
+            .iter()
+            .map(|v| v.distance(center))
+            .fold(Self::POINT_RADIUS, f64::max);
+        Self {
+            vertices,
+            shape,
+            bound: (center, radius),
+        }
+    }
+
+    /// A circle containing the hull: `(centre, radius)`.
+    pub fn bounding_circle(&self) -> (DVec2, f64) {
+        self.bound
     }
 
     /// The vertices, counter-clockwise.

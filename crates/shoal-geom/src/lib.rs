@@ -17,8 +17,7 @@ pub use body::VehicleHull;
 pub use hull::{Hull, Tangents, passes_between, range_along};
 pub use math::{DVec2, Pose, angle_diff, deg, heading_of, heading_vector, wrap_angle};
 pub use perception::{
-    HullMemory, PerceptionConfig, PerceptionError, RememberedHull, cluster_hulls,
-    cluster_hulls_excluding,
+    HullMemory, PerceptionConfig, PerceptionError, Sighting, cluster_hulls, cluster_hulls_excluding,
 };
 pub use shape::{Obstacle, ObstacleShape, ShapeError};
 pub use sonar::{Scan, SectorLayout, Sonar, SonarConfig, SonarError, SonarHit, SonarNoise};

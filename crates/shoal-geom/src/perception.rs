@@ -125,11 +125,9 @@ pub fn cluster_hulls_excluding(
     hulls
 }
 
-/// A hull the vehicle remembers, with when it was first and last seen.
-#[derive(Debug, Clone)]
-pub struct RememberedHull {
-    /// The obstacle's hull, merged over sightings.
-    pub hull: Hull,
+/// When a remembered hull was first and last seen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sighting {
     /// Simulation time of the first sighting, s.
     pub first_seen_s: f64,
     /// Simulation time of the latest sighting, s.
@@ -140,8 +138,9 @@ pub struct RememberedHull {
 #[derive(Debug, Clone, Default)]
 pub struct HullMemory {
     config: PerceptionConfig,
-    remembered: Vec<RememberedHull>,
+    /// The remembered hulls, and beside each (same index) when it was seen.
     hulls: Vec<Hull>,
+    sightings: Vec<Sighting>,
 }
 
 impl HullMemory {
@@ -149,17 +148,17 @@ impl HullMemory {
     pub fn new(config: PerceptionConfig) -> Result<Self, PerceptionError> {
         Ok(Self {
             config: config.validate()?,
-            remembered: Vec::new(),
             hulls: Vec::new(),
+            sightings: Vec::new(),
         })
     }
 
-    /// The remembered hulls with their times.
-    pub fn remembered(&self) -> &[RememberedHull] {
-        &self.remembered
+    /// When each remembered hull was seen, index for index with [`HullMemory::hulls`].
+    pub fn sightings(&self) -> &[Sighting] {
+        &self.sightings
     }
 
-    /// The remembered hulls alone, for the planners' queries.
+    /// The remembered hulls, for the planners' queries.
     pub fn hulls(&self) -> &[Hull] {
         &self.hulls
     }
@@ -180,30 +179,40 @@ impl HullMemory {
         let fresh = cluster_hulls_excluding(scan, &self.config, exclude, radius);
         let memory_s = self.config.memory_s;
         let tolerance = self.config.merge_distance.max(self.config.link_distance);
-        self.remembered.retain(|r| {
-            now_s - r.last_seen_s <= memory_s && !seen_through(scan, &r.hull, tolerance)
-        });
-        for hull in fresh {
-            let mut merged = RememberedHull {
-                hull,
-                first_seen_s: now_s,
-                last_seen_s: now_s,
-            };
+        // Forget in place, keeping the order (it decides the merge order below).
+        let kept: Vec<bool> = self
+            .sightings
+            .iter()
+            .zip(&self.hulls)
+            .map(|(s, h)| now_s - s.last_seen_s <= memory_s && !seen_through(scan, h, tolerance))
+            .collect();
+        let mut flags = kept.iter();
+        self.hulls.retain(|_| *flags.next().unwrap_or(&false));
+        let mut flags = kept.iter();
+        self.sightings.retain(|_| *flags.next().unwrap_or(&false));
+        let merge = self.config.merge_distance;
+        for mut merged in fresh {
+            let mut first_seen_s = now_s;
             let mut i = 0;
-            while i < self.remembered.len() {
-                if self.remembered[i].hull.gap(&merged.hull) <= self.config.merge_distance {
-                    let old = self.remembered.swap_remove(i);
-                    merged.hull = merged.hull.merged(&old.hull);
-                    merged.first_seen_s = merged.first_seen_s.min(old.first_seen_s);
+            while i < self.hulls.len() {
+                // Bounding circles first: the exact gap only for hulls that may be close.
+                let (ca, ra) = self.hulls[i].bounding_circle();
+                let (cb, rb) = merged.bounding_circle();
+                let near = ca.distance(cb) - ra - rb <= merge;
+                if near && self.hulls[i].gap(&merged) <= merge {
+                    let old = self.hulls.swap_remove(i);
+                    first_seen_s = first_seen_s.min(self.sightings.swap_remove(i).first_seen_s);
+                    merged = merged.merged(&old);
                 } else {
                     i += 1;
                 }
             }
-            self.remembered.push(merged);
+            self.hulls.push(merged);
+            self.sightings.push(Sighting {
+                first_seen_s,
+                last_seen_s: now_s,
+            });
         }
-        self.hulls.clear();
-        self.hulls
-            .extend(self.remembered.iter().map(|r| r.hull.clone()));
     }
 }
 

@@ -65,8 +65,8 @@ fn memory_keeps_an_obstacle_after_it_leaves_the_fan_then_forgets_it() {
         ),
     );
     assert_eq!(memory.hulls().len(), 1);
-    assert_eq!(memory.remembered()[0].first_seen_s, 0.0);
-    assert_eq!(memory.remembered()[0].last_seen_s, 1.0);
+    assert_eq!(memory.sightings()[0].first_seen_s, 0.0);
+    assert_eq!(memory.sightings()[0].last_seen_s, 1.0);
     // Turned away (the obstacle is behind the fan): remembered while within the memory time ...
     let away = Pose::new(DVec2::ZERO, std::f64::consts::PI);
     memory.update(5.0, &s.scan(&world, &[], &away, &mut rng));
