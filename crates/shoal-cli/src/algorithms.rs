@@ -5,7 +5,8 @@
 
 use serde::Deserialize;
 use shoal_baselines::{
-    ApfFormationPilot, ApfParams, ApfPilot, RrtConfig, RrtParams, RrtPilot, SingleSetup, SplitPilot,
+    ApfFormationPilot, ApfParams, ApfPilot, RrtConfig, RrtParams, RrtPilot, RrtTracking,
+    SingleSetup, SplitPilot,
 };
 use shoal_sim::Scenario;
 use shoal_sim::shoal_behavior::{FollowerSetup, LeaderSetup, Pilot};
@@ -108,49 +109,85 @@ impl From<RawApf> for ApfParams {
     }
 }
 
-/// The scenario's overrides of the RRT parameters (every field optional; the seed defaults to
-/// the scenario's).
-#[derive(Debug, Deserialize, Default)]
+/// The scenario's overrides of the RRT parameters (every field optional; without a `seed` the
+/// scenario's seed is used).
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 struct RawRrt {
-    seed: Option<u64>,
-    step: Option<f64>,
-    goal_bias: Option<f64>,
-    max_iterations: Option<usize>,
-    margin: Option<f64>,
-    shortcut: Option<bool>,
-    clearance: Option<f64>,
-    cruise_speed: Option<f64>,
-    approach_radius: Option<f64>,
-    min_speed: Option<f64>,
-    waypoint_radius: Option<f64>,
-    arrival_radius: Option<f64>,
-    retry_s: Option<f64>,
-    avoid_range: Option<f64>,
+    seed: u64,
+    step: f64,
+    goal_bias: f64,
+    max_iterations: usize,
+    margin: f64,
+    shortcut: bool,
+    clearance: f64,
+    cruise_speed: f64,
+    approach_radius: f64,
+    min_speed: f64,
+    waypoint_radius: f64,
+    arrival_radius: f64,
+    retry_s: f64,
+    avoid_range: f64,
+    lookahead: f64,
+    progress_window_s: f64,
+    min_progress: f64,
+}
+
+impl Default for RawRrt {
+    fn default() -> Self {
+        let (d, p, t) = (
+            RrtParams::default(),
+            RrtConfig::default(),
+            RrtTracking::default(),
+        );
+        Self {
+            seed: d.seed,
+            step: p.step,
+            goal_bias: p.goal_bias,
+            max_iterations: p.max_iterations,
+            margin: p.margin,
+            shortcut: p.shortcut,
+            clearance: d.clearance,
+            cruise_speed: d.cruise_speed,
+            approach_radius: d.approach_radius,
+            min_speed: d.min_speed,
+            waypoint_radius: d.waypoint_radius,
+            arrival_radius: d.arrival_radius,
+            retry_s: d.retry_s,
+            avoid_range: d.avoid_range,
+            lookahead: t.lookahead,
+            progress_window_s: t.progress_window_s,
+            min_progress: t.min_progress,
+        }
+    }
 }
 
 impl RawRrt {
-    fn into_params(self, scenario_seed: u64) -> RrtParams {
-        let d = RrtParams::default();
-        let p = RrtConfig::default();
-        RrtParams {
-            seed: self.seed.unwrap_or(scenario_seed),
+    fn into_params(self, seed: u64) -> (RrtParams, RrtTracking) {
+        let params = RrtParams {
+            seed,
             planner: RrtConfig {
-                step: self.step.unwrap_or(p.step),
-                goal_bias: self.goal_bias.unwrap_or(p.goal_bias),
-                max_iterations: self.max_iterations.unwrap_or(p.max_iterations),
-                margin: self.margin.unwrap_or(p.margin),
-                shortcut: self.shortcut.unwrap_or(p.shortcut),
+                step: self.step,
+                goal_bias: self.goal_bias,
+                max_iterations: self.max_iterations,
+                margin: self.margin,
+                shortcut: self.shortcut,
             },
-            clearance: self.clearance.unwrap_or(d.clearance),
-            cruise_speed: self.cruise_speed.unwrap_or(d.cruise_speed),
-            approach_radius: self.approach_radius.unwrap_or(d.approach_radius),
-            min_speed: self.min_speed.unwrap_or(d.min_speed),
-            waypoint_radius: self.waypoint_radius.unwrap_or(d.waypoint_radius),
-            arrival_radius: self.arrival_radius.unwrap_or(d.arrival_radius),
-            retry_s: self.retry_s.unwrap_or(d.retry_s),
-            avoid_range: self.avoid_range.unwrap_or(d.avoid_range),
-        }
+            clearance: self.clearance,
+            cruise_speed: self.cruise_speed,
+            approach_radius: self.approach_radius,
+            min_speed: self.min_speed,
+            waypoint_radius: self.waypoint_radius,
+            arrival_radius: self.arrival_radius,
+            retry_s: self.retry_s,
+            avoid_range: self.avoid_range,
+        };
+        let tracking = RrtTracking {
+            lookahead: self.lookahead,
+            progress_window_s: self.progress_window_s,
+            min_progress: self.min_progress,
+        };
+        (params, tracking)
     }
 }
 
@@ -226,13 +263,18 @@ pub(crate) fn pilots(algorithm: &str, scenario: &Scenario) -> Result<Vec<Box<dyn
         }
         "rrt" => {
             single_vehicle(scenario, algorithm)?;
-            let params = overrides::<RawRrt>(scenario, "rrt")?.into_params(scenario.seed);
+            let raw = overrides::<RawRrt>(scenario, "rrt")?;
+            // The run's seed unless the table names one.
+            let seed_given = matches!(scenario.raw.baselines.get("rrt"), Some(ron::Value::Map(m))
+                if m.iter().any(|(k, _)| matches!(k, ron::Value::String(s) if s == "seed")));
+            let seed = if seed_given { raw.seed } else { scenario.seed };
+            let (params, tracking) = raw.into_params(seed);
             let setup = SingleSetup {
                 id: 0,
                 goal: scenario.goal,
             };
             Ok(vec![Box::new(
-                RrtPilot::new(setup, params).map_err(|e| named(&e))?,
+                RrtPilot::with_tracking(setup, params, tracking).map_err(|e| named(&e))?,
             )])
         }
         "split" => {

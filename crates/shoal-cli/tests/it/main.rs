@@ -248,3 +248,55 @@ fn compare_writes_tables_with_every_algorithm() {
     assert!(out.join("comparison.svg").exists() && out.join("apf/figure.svg").exists());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn baseline_parameters_come_from_the_scenario_and_are_validated() {
+    let dir = scratch("baselines");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(scenario("single-discrete")).unwrap();
+    let with = |table: &str| {
+        text.replacen(
+            "    world: (",
+            &format!("    baselines: {{{table}}},\n    world: ("),
+            1,
+        )
+    };
+    let good = dir.join("good.ron");
+    std::fs::write(
+        &good,
+        with(r#""apf": (k_rep: 60000.0), "rrt": (step: 4.0)"#),
+    )
+    .unwrap();
+    for algorithm in ["apf", "rrt"] {
+        let s = shoal().arg("validate").arg(&good).output().unwrap();
+        assert!(s.status.success());
+        let s = shoal()
+            .arg("run")
+            .arg(&good)
+            .args(["--algorithm", algorithm, "--out"])
+            .arg(dir.join(algorithm))
+            .output()
+            .unwrap();
+        assert!(
+            s.status.success(),
+            "{algorithm}: {}",
+            String::from_utf8_lossy(&s.stderr)
+        );
+    }
+    let bad = dir.join("bad.ron");
+    std::fs::write(&bad, with(r#""apf": (k_rep: -1.0)"#)).unwrap();
+    let s = shoal()
+        .arg("run")
+        .arg(&bad)
+        .args(["--algorithm", "apf", "--out"])
+        .arg(dir.join("bad"))
+        .output()
+        .unwrap();
+    assert!(!s.status.success());
+    assert!(
+        String::from_utf8_lossy(&s.stderr).contains("k_rep"),
+        "{}",
+        String::from_utf8_lossy(&s.stderr)
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
