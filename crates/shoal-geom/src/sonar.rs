@@ -439,23 +439,30 @@ impl Scan {
     fn finish(&mut self) {
         let Some(layout) = self.layout else { return };
         let per = self.beams_per_sector.max(1);
+        debug_assert_eq!(self.beam_ranges.len(), layout.count() * per);
         self.sector_ranges.clear();
-        self.sector_ranges.extend(
-            self.beam_ranges
-                .chunks(per)
-                .map(|c| c.iter().copied().fold(f64::INFINITY, f64::min)),
-        );
-        debug_assert_eq!(self.sector_ranges.len(), layout.count());
         self.hits.clear();
         let origin = self.pose.position;
-        for (k, (&range, &hit)) in self.beam_ranges.iter().zip(&self.beam_hit).enumerate() {
+        // One pass: each sector's minimum, and the returns in the world frame.
+        let beams = self
+            .beam_ranges
+            .iter()
+            .zip(&self.beam_hit)
+            .zip(&self.beam_dirs)
+            .enumerate();
+        let mut sector_min = f64::INFINITY;
+        for (k, ((&range, &hit), &dir)) in beams {
+            sector_min = sector_min.min(range);
             if hit {
-                let point_in_world = origin + self.beam_dirs[k] * range;
                 self.hits.push(SonarHit {
                     beam: k,
                     range,
-                    point_in_world,
+                    point_in_world: origin + dir * range,
                 });
+            }
+            if (k + 1) % per == 0 {
+                self.sector_ranges.push(sector_min);
+                sector_min = f64::INFINITY;
             }
         }
     }
