@@ -9,6 +9,7 @@ use std::sync::Arc;
 use shoal_behavior::{
     BehaviorKind, BehaviorParams, Command, Decision, FollowerSetup, LeaderBroadcast, LeaderSetup,
     MemberState, Message, MessageBody, Observation, ObstacleView, Pilot, PilotStatus, keep_apart,
+    most_open,
 };
 use shoal_formation::{Formation, virtual_target};
 use shoal_geom::{DVec2, Pose, heading_of, heading_vector};
@@ -71,14 +72,6 @@ impl SplitPilot {
     /// A follower.
     pub fn follower(setup: FollowerSetup, params: BehaviorParams) -> Result<Self, BaselineError> {
         Self::new(Role::Follower(setup), params)
-    }
-
-    fn clamp_speed(&self, speed: f64) -> f64 {
-        if speed.is_finite() {
-            speed.clamp(self.params.min_speed, self.params.max_speed)
-        } else {
-            self.params.min_speed
-        }
     }
 
     /// Whether an obstacle point lies within `range` of `position`.
@@ -234,13 +227,15 @@ impl SplitPilot {
         let target_heading = heading_of(aim - pose.position);
         let choice = if self.obstacle_within(pose.position, self.params.follower_avoid_range) {
             // On its own: the configured cruise speed, no formation speed law.
-            let speed = self.clamp_speed(self.params.leader_speed);
+            let speed = self.params.clamp_speed(self.params.leader_speed);
             self.avoid(&pose, max_range, target_heading, speed)
         } else if (aim - pose.position).dot(heading_vector(pose.heading)) > 0.0 {
             let along = to_target.dot(leader_dir);
             Choice {
                 command: Command {
-                    speed: self.clamp_speed(leader_speed + self.params.speed_gain * along),
+                    speed: self
+                        .params
+                        .clamp_speed(leader_speed + self.params.speed_gain * along),
                     heading: target_heading,
                 },
                 behavior: BehaviorKind::MoveToGoal,
@@ -251,7 +246,7 @@ impl SplitPilot {
             let cos = (heading_of(to_target) - pose.heading).cos();
             Choice {
                 command: Command {
-                    speed: self.clamp_speed(cos * rho),
+                    speed: self.params.clamp_speed(cos * rho),
                     heading: pose.heading,
                 },
                 behavior: BehaviorKind::Keep,
@@ -315,12 +310,4 @@ impl Pilot for SplitPilot {
     fn sector_terms(&self) -> &[SectorTerms] {
         self.planner.sector_terms()
     }
-}
-
-/// The heading of the sector with the longest range (the way out when nothing is admissible).
-fn most_open(terms: &[SectorTerms], fallback: f64) -> f64 {
-    terms
-        .iter()
-        .max_by(|a, b| a.range.total_cmp(&b.range))
-        .map_or(fallback, |t| t.heading)
 }

@@ -188,8 +188,8 @@ impl BehaviorParams {
         Ok(self)
     }
 
-    /// Clamps a follower speed to [min_speed, max_speed].
-    pub(crate) fn clamp_speed(&self, speed: f64) -> f64 {
+    /// Clamps a follower speed to [min_speed, max_speed] (min_speed when not finite).
+    pub fn clamp_speed(&self, speed: f64) -> f64 {
         if speed.is_finite() {
             speed.clamp(self.min_speed, self.max_speed)
         } else {

@@ -265,7 +265,7 @@ impl Pilot for LeaderPilot {
 }
 
 /// The heading of the sector with the longest range (the way out when nothing is admissible).
-pub(crate) fn most_open(terms: &[SectorTerms], fallback: f64) -> f64 {
+pub fn most_open(terms: &[SectorTerms], fallback: f64) -> f64 {
     terms
         .iter()
         .max_by(|a, b| a.range.total_cmp(&b.range))

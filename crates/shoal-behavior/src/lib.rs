@@ -20,7 +20,7 @@ mod view;
 
 pub use config::{BehaviorError, BehaviorParams};
 pub use follower::{FollowerPilot, FollowerSetup};
-pub use leader::{LeaderPilot, LeaderSetup};
+pub use leader::{LeaderPilot, LeaderSetup, most_open};
 pub use message::{LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate};
 pub use separation::{GIVE_WAY_TURN, GUARD_FACTOR, keep_apart};
 pub use view::{ObstacleView, VEHICLE_MASK_RADIUS};
