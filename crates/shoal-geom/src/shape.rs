@@ -330,6 +330,33 @@ impl Obstacle {
         }
     }
 
+    /// This obstacle readied for many rays from one `origin` (a sonar ping): what depends only on
+    /// the origin is worked out once. Each [`RaysFrom::cast`] returns exactly what
+    /// [`Obstacle::cast_ray`] returns from that origin.
+    pub fn rays_from(&self, origin: DVec2) -> RaysFrom<'_> {
+        let kind = match &self.collider {
+            Collider::Ball(s, iso) => {
+                let rel = origin - iso.translation;
+                RaysKind::Circle {
+                    rel,
+                    c: rel.length_squared() - s.radius * s.radius,
+                }
+            }
+            Collider::Cuboid(s, iso) => RaysKind::Cuboid {
+                cuboid: s,
+                iso,
+                local_origin: iso.inverse_transform_point(origin),
+            },
+            Collider::Convex(s) => RaysKind::Convex { poly: s, origin },
+            Collider::Concave(s) => RaysKind::Concave {
+                poly: s,
+                origin,
+                inside: self.contains(origin),
+            },
+        };
+        RaysFrom { kind }
+    }
+
     /// A closed outline for drawing: the polygon itself, or a circle sampled at `segments` points.
     pub fn outline(&self, segments: usize) -> Vec<DVec2> {
         match &self.shape {
@@ -358,4 +385,83 @@ impl Obstacle {
             ObstacleShape::Polygon { vertices } => vertices.clone(),
         }
     }
+}
+
+/// An obstacle readied for rays from one origin; see [`Obstacle::rays_from`].
+#[derive(Debug, Clone, Copy)]
+pub struct RaysFrom<'a> {
+    kind: RaysKind<'a>,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum RaysKind<'a> {
+    /// `rel` = origin - centre, `c` = |rel|^2 - r^2: parry's ball cast, with its per-ray
+    /// constants hoisted.
+    Circle { rel: DVec2, c: f64 },
+    Cuboid {
+        cuboid: &'a Cuboid,
+        iso: &'a Iso,
+        local_origin: DVec2,
+    },
+    Convex {
+        poly: &'a ConvexPolygon,
+        origin: DVec2,
+    },
+    Concave {
+        poly: &'a Polyline,
+        origin: DVec2,
+        inside: bool,
+    },
+}
+
+impl RaysFrom<'_> {
+    /// Range along the unit `dir` to the surface if hit within `max_range`; 0 from inside.
+    #[inline]
+    pub fn cast(&self, dir: DVec2, max_range: f64) -> Option<f64> {
+        match self.kind {
+            RaysKind::Circle { rel, c } => circle_toi(rel, c, dir).filter(|&t| t <= max_range),
+            RaysKind::Cuboid {
+                cuboid,
+                iso,
+                local_origin,
+            } => {
+                let ray = Ray::new(local_origin, iso.rotation.inverse() * dir);
+                cuboid.cast_local_ray(&ray, max_range, true)
+            }
+            RaysKind::Convex { poly, origin } => {
+                poly.cast_local_ray(&Ray::new(origin, dir), max_range, true)
+            }
+            RaysKind::Concave {
+                poly,
+                origin,
+                inside,
+            } => {
+                if inside {
+                    Some(0.0)
+                } else {
+                    poly.cast_local_ray(&Ray::new(origin, dir), max_range, false)
+                }
+            }
+        }
+    }
+}
+
+/// parry's solid ray-ball time of impact (`ray_toi_with_ball`), operation for operation, so the
+/// result is the same to the last bit.
+#[inline]
+fn circle_toi(rel: DVec2, c: f64, dir: DVec2) -> Option<f64> {
+    let a = dir.length_squared();
+    let b = rel.dot(dir);
+    if a == 0.0 {
+        return if c > 0.0 { None } else { Some(0.0) };
+    }
+    if c > 0.0 && b > 0.0 {
+        return None;
+    }
+    let delta = b * b - a * c;
+    if delta < 0.0 {
+        return None;
+    }
+    let t = (-b - delta.sqrt()) / a;
+    Some(if t <= 0.0 { 0.0 } else { t })
 }

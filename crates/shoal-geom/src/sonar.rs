@@ -11,7 +11,7 @@
 //! bounding circle gives the angular interval of beams it can hit, and each beam is cast only
 //! against the obstacles whose interval covers it.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use rand::{Rng, RngExt};
 use rand_distr::{Distribution, Normal};
@@ -297,67 +297,113 @@ impl Sonar {
         );
 
         let origin = pose.position;
-        world.for_each_near(origin, self.max_range, |_, obstacle| {
+        let (mins, maxs) = self.fan_bounds(origin, pose.heading);
+        world.for_each_in_box(mins, maxs, |_, obstacle| {
             let (center, radius) = obstacle.bounding_circle();
-            self.cast_covered(origin, pose.heading, center, radius, out, |o, d, max| {
-                obstacle.cast_ray(o, d, max)
+            let rays = obstacle.rays_from(origin);
+            self.cast_covered(origin, world_from_body, center, radius, out, |d, max| {
+                rays.cast(d, max)
             });
         });
         for hull in others {
             let (center, radius) = hull.bounding_circle();
-            self.cast_covered(origin, pose.heading, center, radius, out, |o, d, max| {
-                hull.cast_ray(o, d, max)
+            self.cast_covered(origin, world_from_body, center, radius, out, |d, max| {
+                hull.cast_ray(origin, d, max)
             });
         }
         self.apply_noise(rng, out);
         out.finish();
     }
 
-    /// Casts the beams that can meet a body bounded by the circle (`center`, `radius`).
+    /// The world-frame box around the fan (apex, both edge ends, and the arc's extreme points
+    /// inside the fan): every beam lies in it, and it is much smaller than the range square.
+    fn fan_bounds(&self, origin: DVec2, heading: f64) -> (DVec2, DVec2) {
+        let half = 0.5 * self.layout.opening();
+        let r = self.max_range;
+        let (mut lo, mut hi) = (origin, origin);
+        let mut include = |p: DVec2| {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        };
+        include(origin + heading_vector(heading + half) * r);
+        include(origin + heading_vector(heading - half) * r);
+        let axes = [
+            (0.0, DVec2::X),
+            (0.5 * PI, DVec2::Y),
+            (PI, DVec2::NEG_X),
+            (-0.5 * PI, DVec2::NEG_Y),
+        ];
+        for (angle, axis) in axes {
+            if wrap_angle(angle - heading).abs() <= half + 1e-9 {
+                include(origin + axis * r);
+            }
+        }
+        // Padding absorbs the rounding of the edge directions.
+        let pad = DVec2::splat(1e-6 * (r + 1.0));
+        (lo - pad, hi + pad)
+    }
+
+    /// Casts the beams that can meet a body bounded by the circle (`center`, `radius`). The beam
+    /// interval is found with a polynomial arctangent and widened by more than its error, so it
+    /// holds every beam the exact tangents would (extra beams miss and change nothing).
     fn cast_covered(
         &self,
         origin: DVec2,
-        heading: f64,
+        world_from_body: DVec2,
         center: DVec2,
         radius: f64,
         out: &mut Scan,
-        cast: impl Fn(DVec2, DVec2, f64) -> Option<f64>,
+        cast: impl Fn(DVec2, f64) -> Option<f64>,
     ) {
         let to_center = center - origin;
-        let dist = to_center.length();
-        if dist - radius > self.max_range {
+        let dist2 = to_center.length_squared();
+        let reach = self.max_range + radius;
+        if dist2 > reach * reach * (1.0 + 1e-9) {
             return;
         }
         let beams = self.beam_bearings.len();
-        let beam_width = self.layout.opening() / beams as f64;
-        let half_opening = 0.5 * self.layout.opening();
-        let cast_range = |first: usize, last: usize, out: &mut Scan| {
-            for k in first..=last {
-                let dir = out.beam_dirs[k];
-                if let Some(range) = cast(origin, dir, out.beam_ranges[k]) {
-                    out.beam_ranges[k] = range.min(out.beam_ranges[k]);
-                    out.beam_hit[k] = true;
+        let Scan {
+            beam_ranges,
+            beam_hit,
+            beam_dirs,
+            ..
+        } = out;
+        let mut cast_range = |first: usize, last: usize| {
+            let span = first..last + 1;
+            let beams = beam_ranges[span.clone()]
+                .iter_mut()
+                .zip(&mut beam_hit[span.clone()])
+                .zip(&beam_dirs[span]);
+            for ((range, hit), &dir) in beams {
+                if let Some(r) = cast(dir, *range) {
+                    *range = r.min(*range);
+                    *hit = true;
                 }
             }
         };
-        if dist <= radius {
-            cast_range(0, beams - 1, out);
+        // Inside (or within rounding of) the bounding circle every beam may hit.
+        let inside = radius * (1.0 + 1e-9);
+        if dist2 <= inside * inside {
+            cast_range(0, beams - 1);
             return;
         }
-        let bearing = wrap_angle(to_center.y.atan2(to_center.x) - heading);
-        // A hair wider than the tangents, so rounding never drops a grazing beam.
-        let half = (radius / dist).asin() + 1e-9;
+        let (c, s) = (world_from_body.x, world_from_body.y);
+        let forward = c * to_center.x + s * to_center.y;
+        let port = c * to_center.y - s * to_center.x;
+        let bearing = approx_atan2(port, forward);
+        let half = approx_atan2(radius, (dist2 - radius * radius).sqrt()) + ANGLE_MARGIN;
+        let inv_beam_width = beams as f64 / self.layout.opening();
+        let half_opening = 0.5 * self.layout.opening();
+        let last_beam = beams as f64 - 1.0;
         // The interval may straddle the seam at +-pi; try it at each of its three images.
         for shift in [-TAU, 0.0, TAU] {
             let lo = bearing - half + shift;
             let hi = bearing + half + shift;
             // Beam k sits at bearing h - w (k + 1/2): k = (h - b) / w - 1/2.
-            let k_first = ((half_opening - hi) / beam_width - 0.5).ceil().max(0.0);
-            let k_last = ((half_opening - lo) / beam_width - 0.5)
-                .floor()
-                .min(beams as f64 - 1.0);
+            let k_first = ceil_clamped((half_opening - hi) * inv_beam_width - 0.5, last_beam);
+            let k_last = floor_clamped((half_opening - lo) * inv_beam_width - 0.5, last_beam);
             if k_first <= k_last {
-                cast_range(k_first as usize, k_last as usize, out);
+                cast_range(k_first as usize, k_last as usize);
             }
         }
     }
@@ -443,16 +489,19 @@ impl Scan {
         self.sector_ranges.clear();
         self.hits.clear();
         let origin = self.pose.position;
-        // One pass: each sector's minimum, and the returns in the world frame.
+        // Chunks, not an index modulo beams-per-sector: that division dominated the loop.
+        self.sector_ranges.extend(
+            self.beam_ranges
+                .chunks_exact(per)
+                .map(|beams| beams.iter().copied().fold(f64::INFINITY, f64::min)),
+        );
         let beams = self
             .beam_ranges
             .iter()
             .zip(&self.beam_hit)
             .zip(&self.beam_dirs)
             .enumerate();
-        let mut sector_min = f64::INFINITY;
         for (k, ((&range, &hit), &dir)) in beams {
-            sector_min = sector_min.min(range);
             if hit {
                 self.hits.push(SonarHit {
                     beam: k,
@@ -460,10 +509,76 @@ impl Scan {
                     point_in_world: origin + dir * range,
                 });
             }
-            if (k + 1) % per == 0 {
-                self.sector_ranges.push(sector_min);
-                sector_min = f64::INFINITY;
+        }
+    }
+}
+
+/// More than the error of [`approx_atan2`] (under 1e-7 rad) plus the rounding of the bearings,
+/// rad; about 1e-4 of a beam's width.
+const ANGLE_MARGIN: f64 = 1e-6;
+
+/// `atan2(y, x)` to within 1e-7 rad (Abramowitz and Stegun 4.4.49, error 2e-8 on [0, 1]), without
+/// a libm call: the scan only needs beam intervals, and widens them by [`ANGLE_MARGIN`].
+#[inline]
+pub(crate) fn approx_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    if den == 0.0 {
+        return 0.0;
+    }
+    let z = num / den;
+    let z2 = z * z;
+    let poly = 0.999_999_332_9
+        + z2 * (-0.333_298_560_5
+            + z2 * (0.199_465_359_9
+                + z2 * (-0.139_085_335_1
+                    + z2 * (0.096_420_044_1
+                        + z2 * (-0.055_909_886_1
+                            + z2 * (0.021_861_228_8 - z2 * 0.004_054_058_0))))));
+    let mut a = z * poly;
+    if ay > ax {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { -a } else { a }
+}
+
+/// `ceil(x)` as a beam index in `[0, last]`, or -1 (empty) below; no libm call.
+#[inline]
+fn ceil_clamped(x: f64, last: f64) -> i64 {
+    let x = x.clamp(-1.0, last + 1.0);
+    let t = x as i64;
+    if (t as f64) < x { t + 1 } else { t.max(0) }
+}
+
+/// `floor(x)` as a beam index in `[0, last]`, or -1 (empty) below; no libm call.
+#[inline]
+fn floor_clamped(x: f64, last: f64) -> i64 {
+    let x = x.clamp(-1.0, last);
+    let t = x as i64;
+    if (t as f64) > x { t - 1 } else { t }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn approx_atan2_is_within_its_margin() {
+        let mut worst: f64 = 0.0;
+        let n = 400_000;
+        for i in 0..n {
+            let a = -PI + TAU * (i as f64 + 0.5) / n as f64;
+            for r in [1e-3, 1.0, 7e4] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                worst = worst.max((approx_atan2(y, x) - y.atan2(x)).abs());
             }
         }
+        assert!(worst < 1e-7, "{worst}");
+        assert!(worst * 10.0 < ANGLE_MARGIN);
+        assert_eq!(approx_atan2(0.0, 0.0), 0.0);
+        assert_eq!(approx_atan2(0.0, -1.0), PI);
     }
 }

@@ -38,11 +38,20 @@ impl World {
 
     /// Calls `f(id, obstacle)` for every obstacle whose bounds meet the square of half-side
     /// `radius` around `center` (a superset of those within `radius`).
-    pub fn for_each_near(&self, center: DVec2, radius: f64, mut f: impl FnMut(usize, &Obstacle)) {
+    pub fn for_each_near(&self, center: DVec2, radius: f64, f: impl FnMut(usize, &Obstacle)) {
+        self.for_each_in_box(
+            center - DVec2::splat(radius),
+            center + DVec2::splat(radius),
+            f,
+        );
+    }
+
+    /// Calls `f(id, obstacle)` for every obstacle whose bounds meet the box `[mins, maxs]`.
+    pub fn for_each_in_box(&self, mins: DVec2, maxs: DVec2, mut f: impl FnMut(usize, &Obstacle)) {
         if self.obstacles.is_empty() {
             return;
         }
-        let query = Aabb::new(center - DVec2::splat(radius), center + DVec2::splat(radius));
+        let query = Aabb::new(mins, maxs);
         for id in self.bvh.intersect_aabb(&query) {
             let id = id as usize;
             f(id, &self.obstacles[id]);

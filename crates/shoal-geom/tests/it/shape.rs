@@ -109,4 +109,42 @@ proptest! {
             prop_assert!(v.x >= lo.x - 1e-9 && v.y >= lo.y - 1e-9 && v.x <= hi.x + 1e-9 && v.y <= hi.y + 1e-9);
         }
     }
+
+    /// The sonar's prepared cast is parry's shape cast to the last bit, for every kind of obstacle,
+    /// from outside and from inside (range 0), with any limit.
+    #[test]
+    fn prepared_rays_equal_the_shape_cast(
+        o in crate::obstacle(10.0),
+        origins in prop::collection::vec((-20.0..20.0f64, -20.0..20.0f64), 1..6),
+        headings in prop::collection::vec(-3.2..3.2f64, 1..24),
+        max_range in 0.0..40.0f64,
+    ) {
+        for (x, y) in origins {
+            let origin = DVec2::new(x, y);
+            let rays = o.rays_from(origin);
+            for &h in &headings {
+                let dir = DVec2::from_angle(h);
+                let expected = o.cast_ray(origin, dir, max_range);
+                prop_assert_eq!(rays.cast(dir, max_range), expected);
+                if o.contains(origin) {
+                    prop_assert_eq!(expected, Some(0.0));
+                }
+            }
+        }
+    }
+
+    /// From inside a circle, and aimed at its centre, the prepared cast agrees too.
+    #[test]
+    fn prepared_rays_equal_the_shape_cast_near_circles(
+        cx in -10.0..10.0f64, cy in -10.0..10.0f64, r in 0.5..8.0f64,
+        a in -3.2..3.2f64, rel in 0.0..3.0f64, h in -3.2..3.2f64, max_range in 0.0..40.0f64,
+    ) {
+        let center = DVec2::new(cx, cy);
+        let o = Obstacle::circle(center, r).unwrap();
+        let origin = center + DVec2::from_angle(a) * (rel * r);
+        let rays = o.rays_from(origin);
+        for dir in [DVec2::from_angle(h), (center - origin).normalize_or(DVec2::X)] {
+            prop_assert_eq!(rays.cast(dir, max_range), o.cast_ray(origin, dir, max_range));
+        }
+    }
 }
