@@ -446,6 +446,47 @@ impl RaysFrom<'_> {
     }
 }
 
+impl RaysFrom<'_> {
+    /// For each beam `k`, casts along `world_from_body.rotate(dirs_in_body[k])` limited by
+    /// `ranges[k]`, lowering it and setting `hits[k]` on a hit: [`RaysFrom::cast`] per beam, with
+    /// the shape dispatched once for the whole span.
+    pub(crate) fn cast_beams(
+        &self,
+        world_from_body: DVec2,
+        dirs_in_body: &[DVec2],
+        ranges: &mut [f64],
+        hits: &mut [bool],
+    ) {
+        let beams = dirs_in_body.iter().zip(ranges).zip(hits);
+        if let RaysKind::Circle { rel, c } = self.kind {
+            // circle_toi without branches, so the span's beams run side by side.
+            for ((&dir, range), hit) in beams {
+                let dir = world_from_body.rotate(dir);
+                let a = dir.length_squared();
+                let b = rel.dot(dir);
+                let delta = b * b - a * c;
+                let t = (-b - delta.sqrt()) / a;
+                let meets = if a == 0.0 {
+                    c <= 0.0 || c.is_nan()
+                } else {
+                    !((c > 0.0 && b > 0.0) || delta < 0.0)
+                };
+                let toi = if a == 0.0 || t <= 0.0 { 0.0 } else { t };
+                let take = meets && toi <= *range;
+                *range = if take { toi.min(*range) } else { *range };
+                *hit |= take;
+            }
+        } else {
+            for ((&dir, range), hit) in beams {
+                if let Some(t) = self.cast(world_from_body.rotate(dir), *range) {
+                    *range = t.min(*range);
+                    *hit = true;
+                }
+            }
+        }
+    }
+}
+
 /// parry's solid ray-ball time of impact (`ray_toi_with_ball`), operation for operation, so the
 /// result is the same to the last bit.
 #[inline]

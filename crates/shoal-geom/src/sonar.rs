@@ -12,6 +12,7 @@
 //! against the obstacles whose interval covers it.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::ops::Range;
 
 use rand::{Rng, RngExt};
 use rand_distr::{Distribution, Normal};
@@ -175,6 +176,8 @@ pub struct Sonar {
     beam_bearings: Vec<f64>,
     /// Their unit vectors in the body frame, so a scan rotates them instead of calling sin/cos.
     beam_dirs_in_body: Vec<DVec2>,
+    /// The fan's port and starboard edges as unit vectors in the body frame.
+    edges_in_body: [DVec2; 2],
     normal: Option<Normal<f64>>,
 }
 
@@ -231,6 +234,10 @@ impl Sonar {
             noise: n,
             beam_bearings,
             beam_dirs_in_body,
+            edges_in_body: [
+                heading_vector(0.5 * layout.opening()),
+                heading_vector(-0.5 * layout.opening()),
+            ],
             normal,
         })
     }
@@ -289,35 +296,40 @@ impl Sonar {
         out.beam_hit.clear();
         out.beam_hit.resize(beams, false);
         let world_from_body = heading_vector(pose.heading);
-        out.beam_dirs.clear();
-        out.beam_dirs.extend(
-            self.beam_dirs_in_body
-                .iter()
-                .map(|d| world_from_body.rotate(*d)),
-        );
-
         let origin = pose.position;
-        let (mins, maxs) = self.fan_bounds(origin, pose.heading);
+        let dirs = &self.beam_dirs_in_body;
+        let (mins, maxs) = self.fan_bounds(origin, pose.heading, world_from_body);
         world.for_each_in_box(mins, maxs, |_, obstacle| {
             let (center, radius) = obstacle.bounding_circle();
             let rays = obstacle.rays_from(origin);
-            self.cast_covered(origin, world_from_body, center, radius, out, |d, max| {
-                rays.cast(d, max)
+            self.for_each_covered(origin, world_from_body, center, radius, |span| {
+                rays.cast_beams(
+                    world_from_body,
+                    &dirs[span.clone()],
+                    &mut out.beam_ranges[span.clone()],
+                    &mut out.beam_hit[span],
+                );
             });
         });
         for hull in others {
             let (center, radius) = hull.bounding_circle();
-            self.cast_covered(origin, world_from_body, center, radius, out, |d, max| {
-                hull.cast_ray(origin, d, max)
+            self.for_each_covered(origin, world_from_body, center, radius, |span| {
+                for k in span {
+                    let dir = world_from_body.rotate(dirs[k]);
+                    if let Some(range) = hull.cast_ray(origin, dir, out.beam_ranges[k]) {
+                        out.beam_ranges[k] = range.min(out.beam_ranges[k]);
+                        out.beam_hit[k] = true;
+                    }
+                }
             });
         }
         self.apply_noise(rng, out);
-        out.finish();
+        out.finish(world_from_body, dirs);
     }
 
     /// The world-frame box around the fan (apex, both edge ends, and the arc's extreme points
     /// inside the fan): every beam lies in it, and it is much smaller than the range square.
-    fn fan_bounds(&self, origin: DVec2, heading: f64) -> (DVec2, DVec2) {
+    fn fan_bounds(&self, origin: DVec2, heading: f64, world_from_body: DVec2) -> (DVec2, DVec2) {
         let half = 0.5 * self.layout.opening();
         let r = self.max_range;
         let (mut lo, mut hi) = (origin, origin);
@@ -325,8 +337,9 @@ impl Sonar {
             lo = lo.min(p);
             hi = hi.max(p);
         };
-        include(origin + heading_vector(heading + half) * r);
-        include(origin + heading_vector(heading - half) * r);
+        for edge in self.edges_in_body {
+            include(origin + world_from_body.rotate(edge) * r);
+        }
         let axes = [
             (0.0, DVec2::X),
             (0.5 * PI, DVec2::Y),
@@ -343,17 +356,16 @@ impl Sonar {
         (lo - pad, hi + pad)
     }
 
-    /// Casts the beams that can meet a body bounded by the circle (`center`, `radius`). The beam
-    /// interval is found with a polynomial arctangent and widened by more than its error, so it
-    /// holds every beam the exact tangents would (extra beams miss and change nothing).
-    fn cast_covered(
+    /// Calls `cast` with the spans of beams that can meet a body bounded by the circle (`center`,
+    /// `radius`). The interval is found with a polynomial arctangent and widened by more than its
+    /// error, so it holds every beam the exact tangents would (extra beams miss, changing nothing).
+    fn for_each_covered(
         &self,
         origin: DVec2,
         world_from_body: DVec2,
         center: DVec2,
         radius: f64,
-        out: &mut Scan,
-        cast: impl Fn(DVec2, f64) -> Option<f64>,
+        mut cast: impl FnMut(Range<usize>),
     ) {
         let to_center = center - origin;
         let dist2 = to_center.length_squared();
@@ -362,29 +374,10 @@ impl Sonar {
             return;
         }
         let beams = self.beam_bearings.len();
-        let Scan {
-            beam_ranges,
-            beam_hit,
-            beam_dirs,
-            ..
-        } = out;
-        let mut cast_range = |first: usize, last: usize| {
-            let span = first..last + 1;
-            let beams = beam_ranges[span.clone()]
-                .iter_mut()
-                .zip(&mut beam_hit[span.clone()])
-                .zip(&beam_dirs[span]);
-            for ((range, hit), &dir) in beams {
-                if let Some(r) = cast(dir, *range) {
-                    *range = r.min(*range);
-                    *hit = true;
-                }
-            }
-        };
         // Inside (or within rounding of) the bounding circle every beam may hit.
         let inside = radius * (1.0 + 1e-9);
         if dist2 <= inside * inside {
-            cast_range(0, beams - 1);
+            cast(0..beams);
             return;
         }
         let (c, s) = (world_from_body.x, world_from_body.y);
@@ -395,16 +388,23 @@ impl Sonar {
         let inv_beam_width = beams as f64 / self.layout.opening();
         let half_opening = 0.5 * self.layout.opening();
         let last_beam = beams as f64 - 1.0;
-        // The interval may straddle the seam at +-pi; try it at each of its three images.
-        for shift in [-TAU, 0.0, TAU] {
+        let mut cast_image = |shift: f64| {
             let lo = bearing - half + shift;
             let hi = bearing + half + shift;
             // Beam k sits at bearing h - w (k + 1/2): k = (h - b) / w - 1/2.
             let k_first = ceil_clamped((half_opening - hi) * inv_beam_width - 0.5, last_beam);
             let k_last = floor_clamped((half_opening - lo) * inv_beam_width - 0.5, last_beam);
             if k_first <= k_last {
-                cast_range(k_first as usize, k_last as usize);
+                cast(k_first as usize..k_last as usize + 1);
             }
+        };
+        // The fan lies in [-pi, pi]; an interval past the seam also shows at its other image.
+        cast_image(0.0);
+        if bearing + half > PI {
+            cast_image(-TAU);
+        }
+        if bearing - half < -PI {
+            cast_image(TAU);
         }
     }
 
@@ -448,8 +448,6 @@ pub struct Scan {
     pub hits: Vec<SonarHit>,
     layout: Option<SectorLayout>,
     beams_per_sector: usize,
-    /// Beam unit vectors in the world frame (scratch, rebuilt every scan).
-    beam_dirs: Vec<DVec2>,
 }
 
 /// One echo.
@@ -482,43 +480,59 @@ impl Scan {
         self.sector_ranges.get(sector).copied()
     }
 
-    fn finish(&mut self) {
+    /// Per-sector minima and the returns in the world frame; a beam's world direction is
+    /// `world_from_body.rotate(dirs_in_body[k])`, as it was cast.
+    fn finish(&mut self, world_from_body: DVec2, dirs_in_body: &[DVec2]) {
         let Some(layout) = self.layout else { return };
         let per = self.beams_per_sector.max(1);
         debug_assert_eq!(self.beam_ranges.len(), layout.count() * per);
         self.sector_ranges.clear();
         self.hits.clear();
         let origin = self.pose.position;
-        // Chunks, not an index modulo beams-per-sector: that division dominated the loop.
-        self.sector_ranges.extend(
-            self.beam_ranges
-                .chunks_exact(per)
-                .map(|beams| beams.iter().copied().fold(f64::INFINITY, f64::min)),
-        );
-        let beams = self
-            .beam_ranges
-            .iter()
-            .zip(&self.beam_hit)
-            .zip(&self.beam_dirs)
-            .enumerate();
-        for (k, ((&range, &hit), &dir)) in beams {
-            if hit {
-                self.hits.push(SonarHit {
-                    beam: k,
+        // Chunks, not an index modulo beams-per-sector: that division dominated the loop; three
+        // beams (the default) unrolled, the same fold from infinity.
+        let ranges = &self.beam_ranges;
+        if per == 3 {
+            self.sector_ranges.extend(
+                ranges
+                    .chunks_exact(3)
+                    .map(|b| f64::INFINITY.min(b[0]).min(b[1]).min(b[2])),
+            );
+        } else {
+            self.sector_ranges.extend(
+                ranges
+                    .chunks_exact(per)
+                    .map(|b| b.iter().copied().fold(f64::INFINITY, f64::min)),
+            );
+        }
+        // Returns come in runs (a body covers neighbouring beams): find each run, then copy it out
+        // with one reservation instead of a test and a push per beam.
+        let hit = &self.beam_hit;
+        let mut from = 0;
+        while let Some(start) = hit[from..].iter().position(|&h| h).map(|n| from + n) {
+            let end = hit[start..]
+                .iter()
+                .position(|&h| !h)
+                .map_or(hit.len(), |n| start + n);
+            let run = ranges[start..end].iter().zip(&dirs_in_body[start..end]);
+            self.hits
+                .extend(run.enumerate().map(|(i, (&range, &dir))| SonarHit {
+                    beam: start + i,
                     range,
-                    point_in_world: origin + dir * range,
-                });
-            }
+                    point_in_world: origin + world_from_body.rotate(dir) * range,
+                }));
+            from = end;
         }
     }
 }
 
-/// More than the error of [`approx_atan2`] (under 1e-7 rad) plus the rounding of the bearings,
-/// rad; about 1e-4 of a beam's width.
-const ANGLE_MARGIN: f64 = 1e-6;
+/// More than twice the error of [`approx_atan2`] (bearing and half-width) plus rounding, rad; about
+/// 1% of a beam's width at the default 192 beams over 130 deg.
+const ANGLE_MARGIN: f64 = 1e-4;
 
-/// `atan2(y, x)` to within 1e-7 rad (Abramowitz and Stegun 4.4.49, error 2e-8 on [0, 1]), without
-/// a libm call: the scan only needs beam intervals, and widens them by [`ANGLE_MARGIN`].
+/// `atan2(y, x)` to within 2e-5 rad (Abramowitz and Stegun 4.4.47, error 1e-5 on [0, 1]), without
+/// a libm call and with a short dependency chain: the scan only needs beam intervals, and widens
+/// them by [`ANGLE_MARGIN`].
 #[inline]
 pub(crate) fn approx_atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
@@ -528,13 +542,8 @@ pub(crate) fn approx_atan2(y: f64, x: f64) -> f64 {
     }
     let z = num / den;
     let z2 = z * z;
-    let poly = 0.999_999_332_9
-        + z2 * (-0.333_298_560_5
-            + z2 * (0.199_465_359_9
-                + z2 * (-0.139_085_335_1
-                    + z2 * (0.096_420_044_1
-                        + z2 * (-0.055_909_886_1
-                            + z2 * (0.021_861_228_8 - z2 * 0.004_054_058_0))))));
+    let poly = 0.999_866_0
+        + z2 * (-0.330_299_5 + z2 * (0.180_141_0 + z2 * (-0.085_133_0 + z2 * 0.020_835_1)));
     let mut a = z * poly;
     if ay > ax {
         a = FRAC_PI_2 - a;
@@ -576,8 +585,8 @@ mod tests {
                 worst = worst.max((approx_atan2(y, x) - y.atan2(x)).abs());
             }
         }
-        assert!(worst < 1e-7, "{worst}");
-        assert!(worst * 10.0 < ANGLE_MARGIN);
+        assert!(worst < 2e-5, "{worst}");
+        assert!(2.0 * worst < 0.5 * ANGLE_MARGIN);
         assert_eq!(approx_atan2(0.0, 0.0), 0.0);
         assert_eq!(approx_atan2(0.0, -1.0), PI);
     }

@@ -190,6 +190,31 @@ proptest! {
         }
     }
 
+    /// The culled scan's fast casts are the shapes' own casts to the last bit: each beam's range is
+    /// the minimum of `Obstacle::cast_ray` over every obstacle and body along the same direction.
+    #[test]
+    fn scan_equals_the_shape_casts_bit_for_bit(
+        obstacles in prop::collection::vec(crate::obstacle(60.0), 0..40),
+        pose in pose(), others in prop::collection::vec(pose(), 0..3),
+        range in 5.0..80.0f64, opening in 10.0..360.0f64,
+    ) {
+        let world = World::new(obstacles);
+        let hulls: Vec<VehicleHull> = others.iter().map(|p| VehicleHull::at(p, 1.6, 0.2)).collect();
+        let s = Sonar::new(SonarConfig { opening: deg(opening), max_range: range, sectors: 20, beams_per_sector: 3, noise: SonarNoise::default() }).unwrap();
+        let scan = s.scan(&world, &hulls, &pose, &mut rng(1));
+        let world_from_body = heading_vector(pose.heading);
+        for (k, &bearing) in s.beam_bearings().iter().enumerate() {
+            let dir = world_from_body.rotate(heading_vector(bearing));
+            let casts = world.obstacles().iter().map(|o| o.cast_ray(pose.position, dir, range));
+            let best = casts
+                .chain(hulls.iter().map(|h| h.cast_ray(pose.position, dir, range)))
+                .flatten()
+                .fold(None, |b: Option<f64>, r| Some(b.map_or(r, |b| r.min(b))));
+            prop_assert_eq!(scan.beam_hit[k], best.is_some(), "beam {}", k);
+            prop_assert_eq!(scan.beam_ranges[k].to_bits(), best.unwrap_or(range).to_bits(), "beam {}", k);
+        }
+    }
+
     #[test]
     fn scan_is_deterministic_for_a_seed(
         obstacles in prop::collection::vec(crate::obstacle(50.0), 0..20),
