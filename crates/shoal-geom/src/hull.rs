@@ -4,7 +4,6 @@
 use parry2d_f64::math::Pose as Iso;
 use parry2d_f64::query::{self, Ray};
 use parry2d_f64::shape::{Ball, ConvexPolygon, Segment, Shape};
-use parry2d_f64::transformation::convex_hull;
 
 use crate::math::{DVec2, angle_diff, heading_of};
 
@@ -26,6 +25,8 @@ pub struct Hull {
     shape: HullShape,
     /// A circle containing the hull (centre, radius), for cheap rejection.
     bound: (DVec2, f64),
+    /// A box containing the hull (lower and upper corners), for cheap rejection.
+    aabb: (DVec2, DVec2),
 }
 
 /// The two tangent headings from a point to a hull.
@@ -52,60 +53,36 @@ impl Hull {
 
     /// The convex hull of the points; `None` when there are none or any is not finite.
     pub fn from_points(points: &[DVec2]) -> Option<Self> {
-        if points.is_empty() || points.iter().any(|p| !p.is_finite()) {
-            return None;
-        }
-        // parry's hull routine refuses a cloud of coincident points (as a ping from inside a
-        // hull gives): only hand it points that span something.
-        let spread = points
-            .iter()
-            .map(|p| p.distance_squared(points[0]))
-            .fold(0.0, f64::max);
-        if points.len() >= 3 && spread > 1e-12 {
-            let mut vertices = convex_hull(points);
-            vertices.dedup();
-            // Keep nearly collinear vertices: dropping one would leave a return outside the hull.
-            let mut area2 = crate::shape::twice_signed_area(&vertices);
-            if area2 < 0.0 {
-                vertices.reverse();
-                area2 = -area2;
+        Self::from_points_with(points, &mut HullScratch::default())
+    }
+
+    /// [`Hull::from_points`] with reused buffers.
+    pub(crate) fn from_points_with(points: &[DVec2], scratch: &mut HullScratch) -> Option<Self> {
+        let kind = outline(points, scratch)?;
+        Some(Self::from_outline(kind, &scratch.outline))
+    }
+
+    /// The hull of an outline [`outline`] found.
+    fn from_outline(kind: Outline, vertices: &[DVec2]) -> Self {
+        let vertices = vertices.to_vec();
+        match kind {
+            Outline::Polygon => {
+                let poly = ConvexPolygon::from_convex_polyline_unmodified(vertices.clone())
+                    .expect("outline checked every edge");
+                Self::with_bound(vertices, HullShape::Polygon(poly))
             }
-            if vertices.len() >= 3
-                && area2 > 0.0
-                && let Some(poly) = ConvexPolygon::from_convex_polyline_unmodified(vertices)
-            {
-                let vertices = poly.points().to_vec();
-                return Some(Self::with_bound(vertices, HullShape::Polygon(poly)));
+            Outline::Segment => {
+                let shape = HullShape::Segment(Segment::new(vertices[0], vertices[1]));
+                Self::with_bound(vertices, shape)
+            }
+            Outline::Point => {
+                let p = vertices[0];
+                Self::with_bound(
+                    vertices,
+                    HullShape::Point(Ball::new(Self::POINT_RADIUS), Iso::from_translation(p)),
+                )
             }
         }
-        // Collinear (or one or two points): the segment between the two extreme inputs. They are
-        // found among the inputs themselves, since a convex hull routine may return any two of
-        // a set of collinear points.
-        let origin = points[0];
-        let far = points.iter().copied().max_by(|a, b| {
-            a.distance_squared(origin)
-                .total_cmp(&b.distance_squared(origin))
-        })?;
-        let dir = far - origin;
-        let along = |p: &DVec2| (*p - origin).dot(dir);
-        let lo = points
-            .iter()
-            .copied()
-            .min_by(|a, b| along(a).total_cmp(&along(b)))?;
-        let hi = points
-            .iter()
-            .copied()
-            .max_by(|a, b| along(a).total_cmp(&along(b)))?;
-        let vertices = if lo == hi { vec![lo] } else { vec![lo, hi] };
-        if vertices.len() == 2 {
-            let shape = HullShape::Segment(Segment::new(vertices[0], vertices[1]));
-            return Some(Self::with_bound(vertices, shape));
-        }
-        let p = vertices[0];
-        Some(Self::with_bound(
-            vec![p],
-            HullShape::Point(Ball::new(Self::POINT_RADIUS), Iso::from_translation(p)),
-        ))
     }
 
     fn with_bound(vertices: Vec<DVec2>, shape: HullShape) -> Self {
@@ -114,10 +91,17 @@ impl Hull {
             .iter()
             .map(|v| v.distance(center))
             .fold(Self::POINT_RADIUS, f64::max);
+        let (lo, hi) = vertices
+            .iter()
+            .fold((vertices[0], vertices[0]), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        let pad = DVec2::splat(Self::POINT_RADIUS);
         Self {
             vertices,
             shape,
             bound: (center, radius),
+            aabb: (lo - pad, hi + pad),
         }
     }
 
@@ -178,6 +162,61 @@ impl Hull {
         }
     }
 
+    /// Whether the gap to `other` is at most `distance`: the same answer as
+    /// `self.gap(other) <= distance`, without the iterative distance query when the hulls are
+    /// clearly farther apart (their boxes are) or clearly closer (a vertex of one is), as for the
+    /// two walls of a channel, or two sightings of one wall. "Clearly" leaves a margin far wider
+    /// than that query's relative precision (its stopping rule, about 1.5e-7), so the answers
+    /// never part.
+    pub fn gap_at_most(&self, other: &Hull, distance: f64) -> bool {
+        const MARGIN: f64 = 1e-6;
+        let margin = MARGIN * (1.0 + distance.abs());
+        let ((alo, ahi), (blo, bhi)) = (self.aabb, other.aabb);
+        if (blo - ahi).max(alo - bhi).max(DVec2::ZERO).length() > distance + margin {
+            return false;
+        }
+        let clearly = distance - margin;
+        if clearly >= 0.0
+            && (other
+                .vertices
+                .iter()
+                .any(|v| self.outline_distance(*v) <= clearly)
+                || self
+                    .vertices
+                    .iter()
+                    .any(|v| other.outline_distance(*v) <= clearly))
+        {
+            return true;
+        }
+        self.gap(other) <= distance
+    }
+
+    /// Distance from the point to the polygon, segment or point of the vertices (without the
+    /// radius of a one-return hull, so never less than [`Hull::distance_to_point`]).
+    fn outline_distance(&self, p: DVec2) -> f64 {
+        let v = &self.vertices;
+        let n = v.len();
+        if n == 1 {
+            return p.distance(v[0]);
+        }
+        let edges = if n == 2 { 1 } else { n };
+        let mut inside = n >= 3;
+        let mut best = f64::INFINITY;
+        for i in 0..edges {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            let ab = b - a;
+            inside &= ab.perp_dot(p - a) >= 0.0;
+            let len2 = ab.length_squared();
+            let t = if len2 > 0.0 {
+                ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            best = best.min(p.distance(a + ab * t));
+        }
+        if inside { 0.0 } else { best }
+    }
+
     /// The tangent headings from `from` to this hull; `None` when `from` is inside it.
     pub fn tangents(&self, from: DVec2) -> Option<Tangents> {
         if self.contains(from) {
@@ -207,53 +246,428 @@ impl Hull {
     /// neighbours are dropped, so a hull seen a thousand times keeps tens of vertices, not
     /// thousands. Every vertex of both inputs stays within that tolerance of the result.
     pub fn merged(&self, other: &Hull) -> Hull {
-        let points: Vec<DVec2> = self
-            .vertices
-            .iter()
-            .chain(&other.vertices)
-            .copied()
-            .collect();
-        let Some(hull) = Hull::from_points(&points) else {
+        self.merged_with(other, &mut HullScratch::default())
+    }
+
+    /// [`Hull::merged`] with reused buffers.
+    pub(crate) fn merged_with(&self, other: &Hull, scratch: &mut HullScratch) -> Hull {
+        let mut points = std::mem::take(&mut scratch.points);
+        points.clear();
+        points.extend_from_slice(&self.vertices);
+        points.extend_from_slice(&other.vertices);
+        let kind = outline(&points, scratch);
+        scratch.points = points;
+        let Some(kind) = kind else {
             return self.clone();
         };
-        hull.simplified(Self::SIMPLIFY_TOLERANCE)
+        // Only a polygon of more than three vertices is simplified (and then rebuilt); the
+        // intermediate hull itself is never needed.
+        if kind != Outline::Polygon || scratch.outline.len() <= 3 {
+            return Self::from_outline(kind, &scratch.outline);
+        }
+        std::mem::swap(&mut scratch.points, &mut scratch.outline);
+        simplify(
+            &mut scratch.points,
+            &mut scratch.sags,
+            Self::SIMPLIFY_TOLERANCE,
+        );
+        let points = std::mem::take(&mut scratch.points);
+        let hull = Hull::from_points_with(&points, scratch)
+            .unwrap_or_else(|| Hull::from_points(&points[..1]).expect("one finite point"));
+        scratch.points = points;
+        hull
     }
 
     /// How far inside a merged hull a remembered return may end up, m.
     pub const SIMPLIFY_TOLERANCE: f64 = 0.2;
+}
 
-    /// Drops, one at a time, the vertex nearest the chord of its two neighbours while that
-    /// distance is below `tolerance` (never below three vertices).
-    fn simplified(self, tolerance: f64) -> Hull {
-        if self.vertices.len() <= 3 {
-            return self;
-        }
-        let mut v = self.vertices;
-        // How far a vertex stands off the segment between its neighbours (not the infinite
-        // line: on a sliver hull the end vertices lie on that line's extension).
-        let sag = |v: &[DVec2], i: usize| {
-            let n = v.len();
-            let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
-            let chord = b - a;
-            let len2 = chord.length_squared();
-            let t = if len2 > 0.0 {
-                ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            p.distance(a + chord * t)
+/// Drops, one at a time, the vertex nearest the chord of its two neighbours while that distance
+/// is below `tolerance` (never below three vertices). Only the two neighbours of a dropped vertex
+/// change their distance, so only theirs are recomputed.
+fn simplify(v: &mut Vec<DVec2>, sags: &mut Vec<f64>, tolerance: f64) {
+    // How far a vertex stands off the segment between its neighbours (not the infinite line: on
+    // a sliver hull the end vertices lie on that line's extension).
+    let sag = |v: &[DVec2], i: usize| {
+        let n = v.len();
+        let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+        let chord = b - a;
+        let len2 = chord.length_squared();
+        let t = if len2 > 0.0 {
+            ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
         };
-        while v.len() > 3 {
-            let (i, d) = (0..v.len())
-                .map(|i| (i, sag(&v, i)))
-                .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b });
-            if d >= tolerance {
-                break;
-            }
-            v.remove(i);
+        p.distance(a + chord * t)
+    };
+    sags.clear();
+    sags.extend((0..v.len()).map(|i| sag(v, i)));
+    while v.len() > 3 {
+        // The first of the smallest, as a scan in order finds it.
+        let (i, d) =
+            sags.iter().enumerate().fold(
+                (0, f64::INFINITY),
+                |b, (i, &d)| if d < b.1 { (i, d) } else { b },
+            );
+        if d >= tolerance {
+            break;
         }
-        Hull::from_points(&v)
-            .unwrap_or_else(|| Hull::from_points(&v[..1]).expect("one finite point"))
+        v.remove(i);
+        sags.remove(i);
+        let n = v.len();
+        let before = (i + n - 1) % n;
+        let after = i % n;
+        sags[before] = sag(v, before);
+        sags[after] = sag(v, after);
+    }
+}
+
+/// Which shape an outline is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outline {
+    Polygon,
+    Segment,
+    Point,
+}
+
+/// Buffers for building hulls, kept between calls so that building one allocates only the hull.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct HullScratch {
+    /// The outline found by [`outline`].
+    outline: Vec<DVec2>,
+    /// Input points assembled by the caller (merging, clustering).
+    pub(crate) points: Vec<DVec2>,
+    sags: Vec<f64>,
+    quickhull: QuickHull,
+}
+
+/// The vertices of the convex hull of `points` into `scratch.outline`, and what they form;
+/// `None` when there are no points or any is not finite.
+///
+/// Same result as running parry's quickhull on the points and falling back to the two extreme
+/// inputs when that gives no polygon, but in fewer passes: the first pass finds the spread, the
+/// farthest point and the quickhull's first two extremes at once, the second sorts the points
+/// to the quickhull's first two edges and finds the extremes along the line at once, and when no
+/// point stands off that line (returns along a wall) the quickhull stops there.
+fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
+    let &origin = points.first()?;
+    // The farthest from the first point (the last of equals, as `max_by` keeps), and the first
+    // point of greatest and of least x (the quickhull's support points along +x and -x).
+    let (mut finite, mut far, mut far_d2) = (true, origin, 0.0f64);
+    let (mut east, mut east_dot, mut west, mut west_dot) = (0, -f64::MAX, 0, -f64::MAX);
+    for (i, p) in points.iter().enumerate() {
+        finite &= p.is_finite();
+        // A sum of squares is never NaN nor -0 for finite points: `<=` orders it as `total_cmp`.
+        let d2 = p.distance_squared(origin);
+        if far_d2 <= d2 {
+            (far, far_d2) = (*p, d2);
+        }
+        // The support along +-x is compared by `dot(+-X, p)`, which equals +-x but for the sign
+        // of a zero, and zeros compare equal.
+        if p.x > east_dot {
+            (east, east_dot) = (i, p.x);
+        }
+        if -p.x > west_dot {
+            (west, west_dot) = (i, -p.x);
+        }
+    }
+    if !finite {
+        return None;
+    }
+    let vertices = &mut scratch.outline;
+    vertices.clear();
+    let mut ends = Ends::new(origin, far);
+    // parry's hull routine refuses a cloud of coincident points (as a ping from inside a hull
+    // gives): only hand it points that span something. The spread is `far_d2`.
+    if points.len() >= 3 && far_d2 > 1e-12 {
+        let quickhull = &mut scratch.quickhull;
+        if quickhull.seed(points, east, west, &mut ends) && quickhull.finish(points, vertices) {
+            vertices.dedup();
+            // Keep nearly collinear vertices: dropping one would leave a return outside the hull.
+            let mut area2 = crate::shape::twice_signed_area(vertices);
+            if area2 < 0.0 {
+                vertices.reverse();
+                area2 = -area2;
+            }
+            let n = vertices.len();
+            // As `ConvexPolygon::from_convex_polyline_unmodified` checks: every edge has a normal
+            // (normalising succeeds exactly when the squared length is positive and finite).
+            if n >= 3
+                && area2 > 0.0
+                && (0..n).all(|i| {
+                    let ab = vertices[(i + 1) % n] - vertices[i];
+                    let len2 = DVec2::new(ab.y, -ab.x).length_squared();
+                    len2 > 0.0 && len2.is_finite()
+                })
+            {
+                return Some(Outline::Polygon);
+            }
+            vertices.clear();
+        }
+    } else {
+        for p in &points[1..] {
+            ends.add(*p);
+        }
+    }
+    // Collinear (or one or two points): the segment between the two extreme inputs. They are
+    // found among the inputs themselves, since a convex hull routine may return any two of a set
+    // of collinear points.
+    if ends.lo.1 == ends.hi.1 {
+        vertices.push(ends.lo.1);
+        Some(Outline::Point)
+    } else {
+        vertices.extend([ends.lo.1, ends.hi.1]);
+        Some(Outline::Segment)
+    }
+}
+
+/// The extremes of a point set along the line from its first point to its farthest one: the
+/// first of the least and the last of the greatest, as `min_by` and `max_by` pick them.
+struct Ends {
+    origin: DVec2,
+    dir: DVec2,
+    lo: (f64, DVec2),
+    hi: (f64, DVec2),
+}
+
+impl Ends {
+    /// Starts with the first point, `origin`.
+    fn new(origin: DVec2, far: DVec2) -> Self {
+        let dir = far - origin;
+        // `(origin - origin)` is +0 in both coordinates.
+        let along = DVec2::ZERO.dot(dir);
+        Self {
+            origin,
+            dir,
+            lo: (along, origin),
+            hi: (along, origin),
+        }
+    }
+
+    /// The next point, in input order.
+    fn add(&mut self, p: DVec2) {
+        let along = (p - self.origin).dot(self.dir);
+        if total_gt(self.lo.0, along) {
+            self.lo = (along, p);
+        }
+        if !total_gt(self.hi.0, along) {
+            self.hi = (along, p);
+        }
+    }
+}
+
+/// `a.total_cmp(&b).is_gt()`, with plain comparisons where they agree (all but equal values,
+/// signed zeros and NaN).
+fn total_gt(a: f64, b: f64) -> bool {
+    if a > b {
+        true
+    } else if a < b {
+        false
+    } else {
+        a.total_cmp(&b).is_gt()
+    }
+}
+
+/// One edge of the hull under construction in [`QuickHull`], with the points beyond it.
+#[derive(Debug, Clone, Copy)]
+struct Facet {
+    valid: bool,
+    normal: DVec2,
+    prev: usize,
+    next: usize,
+    pts: [usize; 2],
+    /// Its points beyond, `QuickHull::visible[start..start + len]`.
+    start: usize,
+    len: usize,
+}
+
+impl Facet {
+    fn new(p1: usize, p2: usize, prev: usize, next: usize, points: &[DVec2]) -> Self {
+        let p1p2 = points[p2] - points[p1];
+        let normal = DVec2::new(p1p2.y, -p1p2.x);
+        let norm = normal.length();
+        let normalized = if norm > 0.0 {
+            normal / norm
+        } else {
+            DVec2::ZERO
+        };
+        Self {
+            valid: norm != 0.0,
+            normal: normalized,
+            prev,
+            next,
+            pts: [p1, p2],
+            start: 0,
+            len: 0,
+        }
+    }
+
+    fn sees(&self, point: usize, points: &[DVec2]) -> bool {
+        (points[point] - points[self.pts[0]]).dot(self.normal) > f64::EPSILON * 100.0
+    }
+}
+
+/// parry's 2-D quickhull (`transformation::convex_hull`), step for step and with the same
+/// arithmetic, so its output is the same to the bit; the lists of points beyond each edge live
+/// in one buffer instead of a vector per edge, and the buffers are kept between calls.
+#[derive(Debug, Clone, Default)]
+struct QuickHull {
+    facets: Vec<Facet>,
+    visible: Vec<usize>,
+    /// The second new facet's points while the first one's are being appended to `visible`.
+    pending: Vec<usize>,
+    undecidable: Vec<usize>,
+}
+
+impl QuickHull {
+    /// The first two edges (between the first points of greatest and least x, `east` and
+    /// `west`), with every point sorted to the one it lies beyond, each point also handed to
+    /// `ends` in input order after the first. `false` when there is nothing more to do: the
+    /// points are coincident (parry's routine refuses them) or none stands off the line (the
+    /// quickhull would give just its two ends).
+    fn seed(&mut self, points: &[DVec2], east: usize, west: usize, ends: &mut Ends) -> bool {
+        fn support(direction: DVec2, points: &[DVec2]) -> usize {
+            let mut argmax = 0;
+            let mut max = -f64::MAX;
+            for (id, pt) in points.iter().enumerate() {
+                let dot = direction.dot(*pt);
+                if dot > max {
+                    argmax = id;
+                    max = dot;
+                }
+            }
+            argmax
+        }
+        self.facets.clear();
+        self.visible.clear();
+        self.pending.clear();
+        self.undecidable.clear();
+        let p1 = east;
+        let mut p2 = west;
+        if (points[p2] - points[p1]).length_squared() == 0.0 {
+            for dir in [-DVec2::Y, DVec2::Y] {
+                p2 = support(dir, points);
+                if (points[p2] - points[p1]).length_squared() != 0.0 {
+                    break;
+                }
+            }
+        }
+        let mut f1 = Facet::new(p1, p2, 1, 1, points);
+        let mut f2 = Facet::new(p2, p1, 0, 0, points);
+        for (i, p) in points.iter().enumerate() {
+            if i > 0 {
+                ends.add(*p);
+            }
+            if i == p1 || i == p2 {
+                continue;
+            }
+            if f1.sees(i, points) {
+                self.visible.push(i);
+            } else if f2.sees(i, points) {
+                self.pending.push(i);
+            } else {
+                // Collinear.
+                self.undecidable.push(i);
+            }
+        }
+        if p1 == p2 || (self.visible.is_empty() && self.pending.is_empty()) {
+            return false;
+        }
+        f1.len = self.visible.len();
+        f2.start = self.visible.len();
+        f2.len = self.pending.len();
+        self.visible.append(&mut self.pending);
+        self.facets.extend([f1, f2]);
+        true
+    }
+
+    /// Grows the seeded edges into the hull; its vertices, counter-clockwise, into `out`.
+    /// `false` on a broken ring (never seen).
+    fn finish(&mut self, points: &[DVec2], out: &mut Vec<DVec2>) -> bool {
+        out.clear();
+        let mut i = 0;
+        while i != self.facets.len() {
+            let facet = self.facets[i];
+            if facet.valid {
+                let mut argmax = None;
+                let mut max = -f64::MAX;
+                for &id in &self.visible[facet.start..facet.start + facet.len] {
+                    let dot = facet.normal.dot(points[id]);
+                    if dot > max {
+                        argmax = Some(id);
+                        max = dot;
+                    }
+                }
+                if let Some(point) = argmax {
+                    self.facets[i].valid = false;
+                    self.attach(facet, point, points);
+                }
+            }
+            i += 1;
+        }
+
+        let Some(first) = self.facets.iter().position(|f| f.valid) else {
+            return false;
+        };
+        let mut curr = first;
+        // parry follows the ring until it closes; the bound only guards against a broken ring.
+        for _ in 0..self.facets.len() {
+            let facet = &self.facets[curr];
+            if facet.valid {
+                out.push(points[facet.pts[0]]);
+            }
+            curr = facet.next;
+            if curr == first {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Replaces `removed` by the two edges through `point`, handing them its points beyond.
+    fn attach(&mut self, removed: Facet, point: usize, points: &[DVec2]) {
+        let (prev, next) = (removed.prev, removed.next);
+        let id1 = self.facets.len();
+        let id2 = id1 + 1;
+        let prev_pt = self.facets[prev].pts[1];
+        let next_pt = self.facets[next].pts[0];
+        let mut f1 = Facet::new(prev_pt, point, prev, id2, points);
+        let mut f2 = Facet::new(point, next_pt, id1, next, points);
+        self.facets[prev].next = id1;
+        self.facets[next].prev = id2;
+
+        f1.start = self.visible.len();
+        self.pending.clear();
+        for k in removed.start..removed.start + removed.len {
+            let p = self.visible[k];
+            if p == point {
+                continue;
+            }
+            if f1.sees(p, points) {
+                self.visible.push(p);
+            } else if f2.sees(p, points) {
+                self.pending.push(p);
+            }
+            // A point beyond neither is inside: dropped.
+        }
+        let mut j = 0;
+        while j != self.undecidable.len() {
+            let p = self.undecidable[j];
+            if f1.sees(p, points) {
+                self.visible.push(p);
+                self.undecidable.swap_remove(j);
+            } else if f2.sees(p, points) {
+                self.pending.push(p);
+                self.undecidable.swap_remove(j);
+            } else {
+                j += 1;
+            }
+        }
+        f1.len = self.visible.len() - f1.start;
+        f2.start = self.visible.len();
+        f2.len = self.pending.len();
+        self.visible.append(&mut self.pending);
+        self.facets.extend([f1, f2]);
     }
 }
 

@@ -2,7 +2,7 @@
 //! convex polygon (paper §1), and a memory that keeps recently seen hulls so an obstacle beside the
 //! vehicle does not vanish when it leaves the fan.
 
-use crate::hull::Hull;
+use crate::hull::{Hull, HullScratch};
 use crate::math::DVec2;
 use crate::sonar::Scan;
 
@@ -89,14 +89,35 @@ pub fn cluster_hulls_excluding(
     exclude: &[DVec2],
     radius: f64,
 ) -> Vec<Hull> {
+    let mut hulls = Vec::new();
+    cluster_into(
+        scan,
+        config,
+        exclude,
+        radius,
+        &mut HullScratch::default(),
+        &mut hulls,
+    );
+    hulls
+}
+
+/// [`cluster_hulls_excluding`], appending to `hulls` and reusing `scratch`.
+fn cluster_into(
+    scan: &Scan,
+    config: &PerceptionConfig,
+    exclude: &[DVec2],
+    radius: f64,
+    scratch: &mut HullScratch,
+    hulls: &mut Vec<Hull>,
+) {
     let beam_width = match scan.layout() {
         Some(layout) if !scan.beam_ranges.is_empty() => {
             layout.opening() / scan.beam_ranges.len() as f64
         }
         _ => 0.0,
     };
-    let mut hulls = Vec::new();
-    let mut cluster = Vec::new();
+    let mut cluster = std::mem::take(&mut scratch.points);
+    cluster.clear();
     let mut previous: Option<&crate::sonar::SonarHit> = None;
     let r2 = radius * radius;
     for hit in scan.hits.iter().filter(|h| {
@@ -106,23 +127,27 @@ pub fn cluster_hulls_excluding(
     }) {
         if let Some(q) = previous {
             // Only neighbouring beams link adaptively: a beam between them that saw nothing has
-            // looked through the gap.
+            // looked through the gap. The widened distance is only needed beyond the fixed one.
             let dphi = beam_width;
-            let adaptive = if hit.beam == q.beam + 1 && dphi < config.min_incidence {
+            let d = hit.point_in_world.distance(q.point_in_world);
+            let adaptive = if d > config.link_distance
+                && hit.beam == q.beam + 1
+                && dphi < config.min_incidence
+            {
                 q.range * dphi.sin() / (config.min_incidence - dphi).sin()
             } else {
                 0.0
             };
-            if hit.point_in_world.distance(q.point_in_world) > config.link_distance.max(adaptive) {
-                hulls.extend(Hull::from_points(&cluster));
+            if d > config.link_distance.max(adaptive) {
+                hulls.extend(Hull::from_points_with(&cluster, scratch));
                 cluster.clear();
             }
         }
         cluster.push(hit.point_in_world);
         previous = Some(hit);
     }
-    hulls.extend(Hull::from_points(&cluster));
-    hulls
+    hulls.extend(Hull::from_points_with(&cluster, scratch));
+    scratch.points = cluster;
 }
 
 /// When a remembered hull was first and last seen.
@@ -141,6 +166,9 @@ pub struct HullMemory {
     /// The remembered hulls, and beside each (same index) when it was seen.
     hulls: Vec<Hull>,
     sightings: Vec<Sighting>,
+    /// Buffers reused by every update.
+    scratch: HullScratch,
+    fresh: Vec<Hull>,
 }
 
 impl HullMemory {
@@ -150,6 +178,8 @@ impl HullMemory {
             config: config.validate()?,
             hulls: Vec::new(),
             sightings: Vec::new(),
+            scratch: HullScratch::default(),
+            fresh: Vec::new(),
         })
     }
 
@@ -176,22 +206,32 @@ impl HullMemory {
     /// [`HullMemory::update`], keeping out of the memory the returns within `radius` of the
     /// points of `exclude` (where the vehicle knows other vehicles are, from their messages).
     pub fn update_excluding(&mut self, now_s: f64, scan: &Scan, exclude: &[DVec2], radius: f64) {
-        let fresh = cluster_hulls_excluding(scan, &self.config, exclude, radius);
+        let mut fresh = std::mem::take(&mut self.fresh);
+        fresh.clear();
+        cluster_into(
+            scan,
+            &self.config,
+            exclude,
+            radius,
+            &mut self.scratch,
+            &mut fresh,
+        );
         let memory_s = self.config.memory_s;
         let tolerance = self.config.merge_distance.max(self.config.link_distance);
         // Forget in place, keeping the order (it decides the merge order below).
-        let kept: Vec<bool> = self
-            .sightings
-            .iter()
-            .zip(&self.hulls)
-            .map(|(s, h)| now_s - s.last_seen_s <= memory_s && !seen_through(scan, h, tolerance))
-            .collect();
-        let mut flags = kept.iter();
-        self.hulls.retain(|_| *flags.next().unwrap_or(&false));
-        let mut flags = kept.iter();
-        self.sightings.retain(|_| *flags.next().unwrap_or(&false));
+        let mut kept = 0;
+        for i in 0..self.hulls.len() {
+            let s = &self.sightings[i];
+            if now_s - s.last_seen_s <= memory_s && !seen_through(scan, &self.hulls[i], tolerance) {
+                self.hulls.swap(kept, i);
+                self.sightings.swap(kept, i);
+                kept += 1;
+            }
+        }
+        self.hulls.truncate(kept);
+        self.sightings.truncate(kept);
         let merge = self.config.merge_distance;
-        for mut merged in fresh {
+        for mut merged in fresh.drain(..) {
             let mut first_seen_s = now_s;
             let mut i = 0;
             while i < self.hulls.len() {
@@ -199,10 +239,10 @@ impl HullMemory {
                 let (ca, ra) = self.hulls[i].bounding_circle();
                 let (cb, rb) = merged.bounding_circle();
                 let near = ca.distance(cb) - ra - rb <= merge;
-                if near && self.hulls[i].gap(&merged) <= merge {
+                if near && self.hulls[i].gap_at_most(&merged, merge) {
                     let old = self.hulls.swap_remove(i);
                     first_seen_s = first_seen_s.min(self.sightings.swap_remove(i).first_seen_s);
-                    merged = merged.merged(&old);
+                    merged = merged.merged_with(&old, &mut self.scratch);
                 } else {
                     i += 1;
                 }
@@ -213,6 +253,7 @@ impl HullMemory {
                 last_seen_s: now_s,
             });
         }
+        self.fresh = fresh;
     }
 }
 

@@ -1,6 +1,7 @@
 //! Integration tests of shoal-geom: one binary, a module per concept.
 
 mod hull;
+mod hull_reference;
 mod math;
 mod perception;
 mod shape;
