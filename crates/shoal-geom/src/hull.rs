@@ -9,11 +9,11 @@ use crate::math::{DVec2, angle_diff, heading_of};
 
 #[derive(Debug, Clone)]
 enum HullShape {
-    /// A single return: a disc of [`Hull::POINT_RADIUS`].
-    Point(Ball, Iso),
-    /// Returns on a line.
-    Segment(Segment),
-    /// The general case.
+    /// A single return: a disc of [`Hull::POINT_RADIUS`] around the vertex.
+    Point(Ball, Iso, [DVec2; 1]),
+    /// Returns on a line: the segment between the two vertices.
+    Segment(Segment, [DVec2; 2]),
+    /// The general case; the polygon holds the vertices.
     Polygon(ConvexPolygon),
 }
 
@@ -21,7 +21,6 @@ enum HullShape {
 /// return or returns along a line are obstacles too.
 #[derive(Debug, Clone)]
 pub struct Hull {
-    vertices: Vec<DVec2>,
     shape: HullShape,
     /// A circle containing the hull (centre, radius), for cheap rejection.
     bound: (DVec2, f64),
@@ -64,28 +63,30 @@ impl Hull {
 
     /// The hull of an outline [`outline`] found.
     fn from_outline(kind: Outline, vertices: &[DVec2]) -> Self {
-        let vertices = vertices.to_vec();
-        match kind {
-            Outline::Polygon => {
-                let poly = ConvexPolygon::from_convex_polyline_unmodified(vertices.clone())
-                    .expect("outline checked every edge");
-                Self::with_bound(vertices, HullShape::Polygon(poly))
-            }
-            Outline::Segment => {
-                let shape = HullShape::Segment(Segment::new(vertices[0], vertices[1]));
-                Self::with_bound(vertices, shape)
-            }
-            Outline::Point => {
-                let p = vertices[0];
-                Self::with_bound(
-                    vertices,
-                    HullShape::Point(Ball::new(Self::POINT_RADIUS), Iso::from_translation(p)),
-                )
-            }
-        }
+        let shape = match kind {
+            Outline::Polygon => HullShape::Polygon(
+                ConvexPolygon::from_convex_polyline_unmodified(vertices.to_vec())
+                    .expect("outline checked every edge"),
+            ),
+            Outline::Segment => HullShape::Segment(
+                Segment::new(vertices[0], vertices[1]),
+                [vertices[0], vertices[1]],
+            ),
+            Outline::Point => HullShape::Point(
+                Ball::new(Self::POINT_RADIUS),
+                Iso::from_translation(vertices[0]),
+                [vertices[0]],
+            ),
+        };
+        Self::with_bound(shape)
     }
 
-    fn with_bound(vertices: Vec<DVec2>, shape: HullShape) -> Self {
+    fn with_bound(shape: HullShape) -> Self {
+        let vertices = match &shape {
+            HullShape::Point(.., v) => &v[..],
+            HullShape::Segment(_, v) => &v[..],
+            HullShape::Polygon(p) => p.points(),
+        };
         let center = vertices.iter().copied().sum::<DVec2>() / vertices.len() as f64;
         let radius = vertices
             .iter()
@@ -98,7 +99,6 @@ impl Hull {
             });
         let pad = DVec2::splat(Self::POINT_RADIUS);
         Self {
-            vertices,
             shape,
             bound: (center, radius),
             aabb: (lo - pad, hi + pad),
@@ -112,18 +112,22 @@ impl Hull {
 
     /// The vertices, counter-clockwise.
     pub fn vertices(&self) -> &[DVec2] {
-        &self.vertices
+        match &self.shape {
+            HullShape::Point(.., v) => v,
+            HullShape::Segment(_, v) => v,
+            HullShape::Polygon(p) => p.points(),
+        }
     }
 
     /// The mean of the vertices.
     pub fn centroid(&self) -> DVec2 {
-        self.vertices.iter().copied().sum::<DVec2>() / self.vertices.len() as f64
+        self.vertices().iter().copied().sum::<DVec2>() / self.vertices().len() as f64
     }
 
     fn parts(&self) -> (&dyn Shape, Iso) {
         match &self.shape {
-            HullShape::Point(ball, iso) => (ball, *iso),
-            HullShape::Segment(s) => (s, Iso::identity()),
+            HullShape::Point(ball, iso, _) => (ball, *iso),
+            HullShape::Segment(s, _) => (s, Iso::identity()),
             HullShape::Polygon(p) => (p, Iso::identity()),
         }
     }
@@ -155,9 +159,9 @@ impl Hull {
             Ok(d) => d.distance,
             // Every pair of our shapes is supported; fall back to vertex distances regardless.
             Err(_) => self
-                .vertices
+                .vertices()
                 .iter()
-                .flat_map(|p| other.vertices.iter().map(move |q| p.distance(*q)))
+                .flat_map(|p| other.vertices().iter().map(move |q| p.distance(*q)))
                 .fold(f64::INFINITY, f64::min),
         }
     }
@@ -178,11 +182,11 @@ impl Hull {
         let clearly = distance - margin;
         if clearly >= 0.0
             && (other
-                .vertices
+                .vertices()
                 .iter()
                 .any(|v| self.outline_distance(*v) <= clearly)
                 || self
-                    .vertices
+                    .vertices()
                     .iter()
                     .any(|v| other.outline_distance(*v) <= clearly))
         {
@@ -194,7 +198,7 @@ impl Hull {
     /// Distance from the point to the polygon, segment or point of the vertices (without the
     /// radius of a one-return hull, so never less than [`Hull::distance_to_point`]).
     fn outline_distance(&self, p: DVec2) -> f64 {
-        let v = &self.vertices;
+        let v = self.vertices();
         let n = v.len();
         if n == 1 {
             return p.distance(v[0]);
@@ -224,13 +228,13 @@ impl Hull {
         }
         let reference = heading_of(self.centroid() - from);
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in &self.vertices {
+        for v in self.vertices() {
             let rel = angle_diff(heading_of(*v - from), reference);
             lo = lo.min(rel);
             hi = hi.max(rel);
         }
         if let HullShape::Point(..) = self.shape {
-            let d = self.vertices[0].distance(from);
+            let d = self.vertices()[0].distance(from);
             let half = (Self::POINT_RADIUS / d).min(1.0).asin();
             lo -= half;
             hi += half;
@@ -253,8 +257,8 @@ impl Hull {
     pub(crate) fn merged_with(&self, other: &Hull, scratch: &mut HullScratch) -> Hull {
         let mut points = std::mem::take(&mut scratch.points);
         points.clear();
-        points.extend_from_slice(&self.vertices);
-        points.extend_from_slice(&other.vertices);
+        points.extend_from_slice(self.vertices());
+        points.extend_from_slice(other.vertices());
         let kind = outline(&points, scratch);
         scratch.points = points;
         let Some(kind) = kind else {
