@@ -9,8 +9,6 @@
 //! Ties are broken by the smaller deviation from the goal heading, then by the smaller turn from
 //! the current heading, then towards port, so the choice is deterministic.
 
-use std::f64::consts::{PI, TAU};
-
 use shoal_geom::{SectorLayout, angle_diff, wrap_angle};
 
 use crate::{HeadingChoice, LocalPlanner, PlanFailure, PlanRequest, PlannerError};
@@ -128,23 +126,21 @@ impl LocalPlanner for SectorPlanner {
         }
         let ds = self.risk_distance;
         let goal_in_body = angle_diff(request.goal_heading, request.heading);
-        let safety_distance = request.safety_distance;
         let (mut goal_sum, mut dist_sum) = (0.0, 0.0);
-        let mut non_finite = None;
-        // A heading within a turn of zero plus a bearing stays within 3 pi: no general wrap.
-        let near_zero = request.heading.abs() <= TAU;
-        let sectors = self
+        for ((terms, &bearing), &range) in self
             .terms
             .iter_mut()
             .zip(&self.bearings)
-            .zip(request.sector_ranges);
-        for (i, ((terms, &bearing), &range)) in sectors.enumerate() {
+            .zip(request.sector_ranges)
+        {
             if !range.is_finite() {
-                non_finite = Some((i, range));
-                break;
+                return Err(PlanFailure::NonFinite {
+                    field: "sector_ranges",
+                    value: range,
+                });
             }
-            // goal_in_body and the bearing are in (-pi, pi], so one turn at most is folded.
-            let goal = 180.0 - wrap_within_3pi(goal_in_body - bearing).abs().to_degrees();
+            let heading = wrap_angle(request.heading + bearing);
+            let goal = 180.0 - angle_diff(goal_in_body, bearing).abs().to_degrees();
             let dist = if range < ds {
                 (ds - range.max(0.0)) / ds
             } else {
@@ -152,27 +148,14 @@ impl LocalPlanner for SectorPlanner {
             };
             goal_sum += goal;
             dist_sum += dist;
-            // The normalised terms and the score are written in the second pass.
-            let heading = request.heading + bearing;
-            terms.heading = if near_zero {
-                wrap_within_3pi(heading)
-            } else {
-                wrap_angle(heading)
+            *terms = SectorTerms {
+                heading,
+                range,
+                goal,
+                dist,
+                admissible: range >= request.safety_distance,
+                ..SectorTerms::default()
             };
-            terms.range = range;
-            terms.goal = goal;
-            terms.dist = dist;
-            terms.admissible = range >= safety_distance;
-        }
-        if let Some((i, value)) = non_finite {
-            // The sectors evaluated so far read as before the second pass.
-            for t in &mut self.terms[..i] {
-                (t.goal_norm, t.dist_norm, t.score) = (0.0, 0.0, 0.0);
-            }
-            return Err(PlanFailure::NonFinite {
-                field: "sector_ranges",
-                value,
-            });
         }
         // A zero sum gives zero normalised terms (no sector is preferred by that term).
         let goal_scale = if goal_sum > 0.0 {
@@ -195,30 +178,14 @@ impl LocalPlanner for SectorPlanner {
         } else {
             0.0
         };
-        // The best so far is kept in registers: higher score, then nearer the goal, then the
-        // smaller turn; a later sector is to starboard, so an exact tie keeps the port-most.
         let mut best: Option<usize> = None;
-        let (mut best_score, mut best_goal, mut best_turn) = (0.0, 0.0, 0.0);
-        for (i, (t, &bearing)) in self.terms.iter_mut().zip(&self.bearings).enumerate() {
+        for i in 0..n {
+            let t = &mut self.terms[i];
             t.goal_norm = t.goal * inv_goal_sum;
             t.dist_norm = t.dist * inv_dist_sum;
-            let score = t.goal * goal_scale - t.dist * dist_scale;
-            t.score = score;
-            if !t.admissible {
-                continue;
-            }
-            let turn = bearing.abs();
-            let better = best.is_none()
-                || if score != best_score {
-                    score > best_score
-                } else if t.goal != best_goal {
-                    t.goal > best_goal
-                } else {
-                    turn < best_turn
-                };
-            if better {
+            t.score = t.goal * goal_scale - t.dist * dist_scale;
+            if t.admissible && best.is_none_or(|b| self.prefer(i, b)) {
                 best = Some(i);
-                (best_score, best_goal, best_turn) = (score, t.goal, turn);
             }
         }
         match best {
@@ -246,18 +213,17 @@ impl LocalPlanner for SectorPlanner {
     }
 }
 
-/// [`wrap_angle`] for finite angles in (-3 pi, 3 pi], to the same bit, as selects instead of
-/// branches (the per-sector loop is otherwise dominated by them).
-#[inline]
-fn wrap_within_3pi(angle: f64) -> f64 {
-    let up = angle - TAU;
-    let up = if up <= -PI { PI } else { up };
-    let down = (angle + TAU).min(PI);
-    if angle > PI {
-        up
-    } else if angle <= -PI {
-        down
-    } else {
-        angle
+impl SectorPlanner {
+    /// Whether sector `a` beats sector `b`: higher score, then nearer the goal, then the smaller
+    /// turn; `a > b` is to starboard, so an exact tie keeps the port-most.
+    fn prefer(&self, a: usize, b: usize) -> bool {
+        let (ta, tb) = (&self.terms[a], &self.terms[b]);
+        if ta.score != tb.score {
+            return ta.score > tb.score;
+        }
+        if ta.goal != tb.goal {
+            return ta.goal > tb.goal;
+        }
+        self.bearings[a].abs() < self.bearings[b].abs()
     }
 }
