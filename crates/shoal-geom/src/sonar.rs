@@ -7,9 +7,9 @@
 //! its representative bearing is the middle. Each sector holds `beams_per_sector` beams at the
 //! middles of equal sub-intervals, so with an odd count one beam lies on the sector's heading.
 //!
-//! The scan culls once: the broad phase gives the obstacles near the vehicle, each obstacle's
-//! bounding circle gives the angular interval of beams it can hit, and each beam is cast only
-//! against the obstacles whose interval covers it.
+//! The scan culls once: the broad phase gives the obstacles in the fan's bounding box, each
+//! obstacle's bounding circle gives the angular interval of beams it can hit, and each beam is cast
+//! only against the obstacles whose interval covers it.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::Range;
