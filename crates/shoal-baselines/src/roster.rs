@@ -1,7 +1,9 @@
 //! The latest state report of every other vehicle, and the leader's latest broadcast.
 //! (shoal-behavior keeps its own roster private, so the baselines keep theirs.)
 
-use shoal_behavior::{LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate};
+use shoal_behavior::{
+    LeaderBroadcast, MemberState, Message, MessageBody, Neighbour, VehicleId, extrapolate,
+};
 use shoal_geom::{DVec2, Pose};
 
 /// What a vehicle has heard from the others.
@@ -61,6 +63,24 @@ impl Roster {
                 .iter()
                 .filter(|(id, _, _)| !skip.contains(id))
                 .map(|(_, t, s)| extrapolate(&s.pose, s.speed, now_s - t).position),
+        );
+    }
+
+    /// Every other member's dead-reckoned position and reported velocity at `now_s`, except
+    /// those in `skip`, appended to `out`.
+    pub(crate) fn member_neighbours(
+        &self,
+        now_s: f64,
+        skip: &[VehicleId],
+        out: &mut Vec<Neighbour>,
+    ) {
+        out.extend(
+            self.members
+                .iter()
+                .filter(|(id, _, _)| !skip.contains(id))
+                .map(|(_, t, s)| {
+                    Neighbour::moving(&extrapolate(&s.pose, s.speed, now_s - t), s.speed)
+                }),
         );
     }
 }

@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 use shoal_behavior::{
     BehaviorKind, BehaviorParams, Command, Decision, FollowerSetup, LeaderBroadcast, LeaderSetup,
-    MemberState, Message, MessageBody, Observation, ObstacleView, Pilot, PilotStatus, keep_apart,
-    most_open,
+    MemberState, Message, MessageBody, Neighbour, Observation, ObstacleView, Pilot, PilotStatus,
+    keep_apart, most_open,
 };
 use shoal_formation::{Formation, virtual_target};
 use shoal_geom::{DVec2, Pose, heading_of, heading_vector};
@@ -31,6 +31,9 @@ pub struct SplitPilot {
     view: ObstacleView,
     roster: Roster,
     others: Vec<DVec2>,
+    neighbours: Vec<Neighbour>,
+    /// The command keeping apart put in place of the choice at the last decision, if any.
+    detour: Option<Command>,
     arrived: bool,
 }
 
@@ -60,6 +63,8 @@ impl SplitPilot {
             view: ObstacleView::default(),
             roster: Roster::default(),
             others: Vec::new(),
+            neighbours: Vec::new(),
+            detour: None,
             arrived: false,
         })
     }
@@ -125,8 +130,12 @@ impl SplitPilot {
     ) -> Decision {
         let now = observation.time_s;
         let pose = observation.pose;
+        self.neighbours.clear();
+        self.roster
+            .member_neighbours(now, &[id], &mut self.neighbours);
         self.others.clear();
-        self.roster.member_positions(now, &[id], &mut self.others);
+        self.others
+            .extend(self.neighbours.iter().map(|n| n.position));
         let max_range = observation.scan.max_range.max(1.0);
         self.view.update(
             observation.scan,
@@ -159,7 +168,7 @@ impl SplitPilot {
                     status: PilotStatus::Underway,
                 }
             };
-            self.finish(pose.position, choice, kind)
+            self.finish(observation, choice, kind)
         };
         outbox.push(Message {
             from: id,
@@ -205,10 +214,14 @@ impl SplitPilot {
         if self.arrived {
             return hold(pose.heading, PilotStatus::Arrived, kind);
         }
-        self.others.clear();
-        self.others.push(leader.position);
+        self.neighbours.clear();
+        self.neighbours
+            .push(Neighbour::moving(&leader, leader_speed));
         self.roster
-            .member_positions(now, &[setup.id, setup.leader], &mut self.others);
+            .member_neighbours(now, &[setup.id, setup.leader], &mut self.neighbours);
+        self.others.clear();
+        self.others
+            .extend(self.neighbours.iter().map(|n| n.position));
         let max_range = observation.scan.max_range.max(1.0);
         self.view.update(
             observation.scan,
@@ -253,24 +266,34 @@ impl SplitPilot {
                 status: PilotStatus::Underway,
             }
         };
-        self.finish(pose.position, choice, kind)
+        self.finish(observation, choice, kind)
     }
 
-    /// Keeps apart from the other vehicles and wraps the choice up.
+    /// Keeps apart from the other vehicles (never by turning toward an obstacle, as the proposed
+    /// followers) and wraps the choice up.
     fn finish(
-        &self,
-        position: DVec2,
+        &mut self,
+        observation: &Observation<'_>,
         choice: Choice,
         formation: Option<shoal_formation::FormationKind>,
     ) -> Decision {
+        let floor = if choice.behavior == BehaviorKind::AvoidObstacle {
+            self.params.avoid_min_speed
+        } else {
+            self.params.min_speed
+        };
+        let command = keep_apart(
+            &observation.pose,
+            observation.speed,
+            choice.command,
+            self.detour,
+            &self.neighbours,
+            self.view.points(),
+            &self.params.separation_limits(floor),
+        );
+        self.detour = (command != choice.command).then_some(command);
         Decision {
-            command: keep_apart(
-                position,
-                choice.command,
-                &self.others,
-                self.params.vehicle_spacing,
-                self.params.max_speed,
-            ),
+            command,
             behavior: choice.behavior,
             status: choice.status,
             formation,

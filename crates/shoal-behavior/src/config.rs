@@ -4,6 +4,8 @@
 use shoal_formation::FormationError;
 use shoal_planner::{PlannerError, SectorPlannerConfig};
 
+use crate::separation::SeparationLimits;
+
 /// Why a behaviour configuration was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BehaviorError {
@@ -79,6 +81,14 @@ pub struct BehaviorParams {
     pub arrival_radius: f64,
     /// Following: a trajectory point is passed within this distance, m (typical 4).
     pub waypoint_radius: f64,
+    /// The radius of the vehicle's tightest turn, m, as the pilot predicts its own track for
+    /// keeping apart (typical 25: the REMUS 100 turns on a 20 m radius at full rudder; a little
+    /// wider, so the prediction never promises a turn the autopilot does not deliver).
+    pub turning_radius: f64,
+    /// How fast the vehicle changes speed, m/s², likewise (typical 0.2).
+    pub speed_rate: f64,
+    /// How far ahead keeping apart predicts the tracks, s (typical 25).
+    pub separation_horizon_s: f64,
 }
 
 impl Default for BehaviorParams {
@@ -107,6 +117,9 @@ impl Default for BehaviorParams {
             established_tolerance: 5.0,
             arrival_radius: 5.0,
             waypoint_radius: 4.0,
+            turning_radius: 25.0,
+            speed_rate: 0.2,
+            separation_horizon_s: 25.0,
         }
     }
 }
@@ -121,6 +134,22 @@ impl BehaviorParams {
     /// Half-width of every vehicle's clearance corridor: D_min plus the margin, m.
     pub fn corridor_half_width(&self) -> f64 {
         self.obstacle_safety + self.clearance_margin
+    }
+
+    /// What keeping apart needs, with `min_speed` the slowest speed it may command. The
+    /// clearance margin is added to d_min as it is to D_min: it absorbs what the prediction
+    /// cannot know (the others' next turns, the time between decisions).
+    pub fn separation_limits(&self, min_speed: f64) -> SeparationLimits {
+        SeparationLimits {
+            spacing: self.vehicle_spacing + self.clearance_margin,
+            min_speed,
+            max_speed: self.max_speed,
+            turning_radius: self.turning_radius,
+            speed_rate: self.speed_rate,
+            horizon_s: self.separation_horizon_s,
+            clearance: self.corridor_half_width(),
+            clear_ahead: self.follower_avoid_range,
+        }
     }
 
     /// Checks every field.
@@ -138,6 +167,9 @@ impl BehaviorParams {
             ("established_tolerance", self.established_tolerance),
             ("arrival_radius", self.arrival_radius),
             ("waypoint_radius", self.waypoint_radius),
+            ("turning_radius", self.turning_radius),
+            ("speed_rate", self.speed_rate),
+            ("separation_horizon_s", self.separation_horizon_s),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {

@@ -14,7 +14,7 @@ use crate::leader::most_open;
 use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
-use crate::separation::keep_apart;
+use crate::separation::{Neighbour, keep_apart, track_clear};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -43,6 +43,9 @@ pub struct FollowerPilot {
     view: ObstacleView,
     roster: Roster,
     others: Vec<DVec2>,
+    neighbours: Vec<Neighbour>,
+    /// The command keeping apart put in place of the behaviour's at the last decision, if any.
+    detour: Option<Command>,
     leader: Option<(f64, LeaderBroadcast)>,
     seen_seq: Option<u32>,
     reforming: bool,
@@ -62,6 +65,8 @@ impl FollowerPilot {
             view: ObstacleView::default(),
             roster: Roster::default(),
             others: Vec::new(),
+            neighbours: Vec::new(),
+            detour: None,
             leader: None,
             seen_seq: None,
             reforming: false,
@@ -169,6 +174,43 @@ impl FollowerPilot {
     }
 }
 
+impl FollowerPilot {
+    /// The planner's `decision` heading, unless the turn the vehicle needs to come round to it
+    /// would take it inside the clearance corridor; then the best-scoring admissible sector whose
+    /// turn does not (the planner's own heading if none does).
+    fn turnable(&self, pose: &Pose, speed: f64, decision: f64) -> f64 {
+        let limits = self.params.separation_limits(self.params.min_speed);
+        let points = self.view.points();
+        let clear = |heading: f64| {
+            track_clear(
+                pose,
+                speed,
+                Command {
+                    speed: speed.max(self.params.avoid_min_speed),
+                    heading,
+                },
+                points,
+                &limits,
+            )
+        };
+        if clear(decision) {
+            return decision;
+        }
+        let mut ranked: Vec<&SectorTerms> = self
+            .planner
+            .sector_terms()
+            .iter()
+            .filter(|t| t.admissible)
+            .collect();
+        ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
+        ranked
+            .into_iter()
+            .map(|t| t.heading)
+            .find(|&h| clear(h))
+            .unwrap_or(decision)
+    }
+}
+
 impl Pilot for FollowerPilot {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
         let now = observation.time_s;
@@ -213,6 +255,11 @@ impl Pilot for FollowerPilot {
         self.others.clear();
         self.others.push(leader.position);
         self.roster.positions(now, self.setup.id, &mut self.others);
+        self.neighbours.clear();
+        self.neighbours
+            .push(Neighbour::moving(&leader, leader_speed));
+        self.roster
+            .neighbours(now, self.setup.id, &mut self.neighbours);
         let max_range = observation.scan.max_range.max(1.0);
         let half_width = self.params.corridor_half_width();
         self.view.update(
@@ -243,7 +290,13 @@ impl Pilot for FollowerPilot {
         }
 
         let leader_dir = heading_vector(leader.heading);
-        let aim = target + leader_dir * self.params.lookahead;
+        // A stopped leader has no direction of travel to converge along: aim at the slot itself.
+        let lookahead = if broadcast.arrived {
+            0.0
+        } else {
+            self.params.lookahead
+        };
+        let aim = target + leader_dir * lookahead;
         let target_heading = heading_of(aim - pose.position);
         // Signed along-track error: positive when the slot is ahead of the follower.
         let along = to_target.dot(leader_dir);
@@ -252,7 +305,9 @@ impl Pilot for FollowerPilot {
             .clamp_speed(leader_speed + self.params.speed_gain * along);
         // "Ahead or behind" is judged along the formation's direction of travel (the leader's
         // heading): the slot is behind when the follower is ahead of it.
-        let ahead = along > 0.0;
+        // Once the leader has stopped, waiting for the slot to come up would wait forever: a
+        // follower past its slot goes back to it.
+        let ahead = along > 0.0 || broadcast.arrived;
         // Keeping only makes sense while the follower sails roughly with the formation; turned
         // away from it, holding heading would carry it off, so it steers back instead.
         let aligned = (pose.heading - leader.heading).cos() > 0.0;
@@ -278,7 +333,18 @@ impl Pilot for FollowerPilot {
             } else if self.reforming && range(&self.view, heading_of(to_target)) >= rho {
                 (toward_slot, BehaviorKind::Reform)
             } else if ahead || !aligned {
-                if blocked(range(&self.view, target_heading)) {
+                // The vehicle comes round to the target heading on a turning circle: the arc it
+                // sails until then must be clear as well.
+                let limits = self.params.separation_limits(self.params.min_speed);
+                if blocked(range(&self.view, target_heading))
+                    || !track_clear(
+                        &pose,
+                        observation.speed,
+                        toward_slot,
+                        self.view.points(),
+                        &limits,
+                    )
+                {
                     avoid_toward = Some(target_heading);
                     (toward_slot, BehaviorKind::AvoidObstacle)
                 } else {
@@ -317,7 +383,7 @@ impl Pilot for FollowerPilot {
             };
             match self.planner.plan(&request) {
                 Ok(choice) => {
-                    command.heading = choice.heading;
+                    command.heading = self.turnable(&pose, observation.speed, choice.heading);
                     // The target on the leader's circle lies along the decision heading; how far
                     // away it is sets the speed. Steering needs way on, hence the floor.
                     let to_go = avoidance_target(
@@ -341,28 +407,30 @@ impl Pilot for FollowerPilot {
                 }
             }
         }
-        // Keep apart from the other vehicles, but never by turning toward an obstacle: if the
-        // separated heading has less room than the chosen one, keep the heading and take only
-        // the slower speed.
-        let separated = keep_apart(
-            pose.position,
-            command,
-            &self.others,
-            self.params.vehicle_spacing,
-            self.params.max_speed,
-        );
-        let adjusted = if separated.heading == command.heading
-            || range(&self.view, separated.heading)
-                >= range(&self.view, command.heading).min(self.params.follower_avoid_range)
-        {
-            separated
+        // Keep apart from the other vehicles, but never at the cost of obstacle clearance; near
+        // an obstacle keep way on, so that the vehicle can still turn away.
+        let near = self.params.follower_avoid_range + half_width;
+        let obstacle_near = self
+            .view
+            .points()
+            .iter()
+            .any(|p| p.distance_squared(pose.position) < near * near);
+        let floor = if behavior == BehaviorKind::AvoidObstacle || obstacle_near {
+            self.params.avoid_min_speed
         } else {
-            Command {
-                speed: separated.speed.min(command.speed),
-                heading: command.heading,
-            }
+            self.params.min_speed
         };
-        command = adjusted;
+        let separated = keep_apart(
+            &pose,
+            observation.speed,
+            command,
+            self.detour,
+            &self.neighbours,
+            self.view.points(),
+            &self.params.separation_limits(floor),
+        );
+        self.detour = (separated != command).then_some(separated);
+        command = separated;
         Decision {
             command,
             behavior,

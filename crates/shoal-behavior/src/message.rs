@@ -6,6 +6,8 @@ use std::sync::Arc;
 use shoal_formation::Formation;
 use shoal_geom::Pose;
 
+use crate::separation::Neighbour;
+
 /// A vehicle's index in its group: 0 is the leader in the proposed method.
 pub type VehicleId = usize;
 
@@ -91,6 +93,19 @@ impl Roster {
                 .iter()
                 .filter(|(id, _, _)| *id != me)
                 .map(|(_, t, s)| extrapolate(&s.pose, s.speed, now_s - t).position),
+        );
+    }
+
+    /// Everyone's dead-reckoned position and reported velocity at `now_s`, except `me`, into
+    /// `out`.
+    pub(crate) fn neighbours(&self, now_s: f64, me: VehicleId, out: &mut Vec<Neighbour>) {
+        out.extend(
+            self.latest
+                .iter()
+                .filter(|(id, _, _)| *id != me)
+                .map(|(_, t, s)| {
+                    Neighbour::moving(&extrapolate(&s.pose, s.speed, now_s - t), s.speed)
+                }),
         );
     }
 }

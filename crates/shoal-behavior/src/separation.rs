@@ -1,168 +1,512 @@
-//! Keeping vehicles apart (the paper's concern with "inter-AUV collisions"). Inside the guard
-//! distance a vehicle may close on another only slowly, and not at all at d_min: the speed is
-//! capped, the heading kept, so separation never fights the obstacle avoidance for the helm.
-//! Only inside d_min is the vehicle pushed away, which turns it.
+//! Keeping vehicles apart (the paper's concern with "inter-AUV collisions"): a safety filter on a
+//! pilot's command. It predicts the vehicle's own track under a command (turning and changing
+//! speed at the rates its hull allows) and every known vehicle's track (dead-reckoned at its
+//! reported velocity) over a short horizon. A command that keeps d_min from everyone over that
+//! horizon passes unchanged; otherwise the nearest command that does is taken, among headings
+//! that do not turn toward an obstacle. When no command keeps d_min (the others already too
+//! close, or closing too fast), the one that violates it least is taken: d_min is never
+//! knowingly violated when it can be kept.
 
-use shoal_geom::{DVec2, heading_of, heading_vector, wrap_angle};
+use shoal_geom::{DVec2, Pose, heading_vector, wrap_angle};
 
 use crate::Command;
 
-/// The guard distance as a multiple of d_min: inside it, closing speed is limited.
-pub const GUARD_FACTOR: f64 = 1.5;
-
-/// Adjusts `command` for the vehicle at `position` given the `others`' positions: within
-/// `GUARD_FACTOR * spacing` of one, the speed toward it is capped at a closing speed that falls
-/// linearly from `max_speed` at the guard distance to 0 at `spacing`; within `spacing`, the
-/// vehicle is pushed straight away at up to `max_speed`. Far from everyone the command is
-/// returned unchanged.
-pub fn keep_apart(
-    position: DVec2,
-    command: Command,
-    others: &[DVec2],
-    spacing: f64,
-    max_speed: f64,
-) -> Command {
-    let guard = GUARD_FACTOR * spacing;
-    // The speed allowed along `heading`: closing on anyone inside the guard is capped.
-    let capped = |heading: f64| {
-        let dir = heading_vector(heading);
-        let mut speed = command.speed;
-        for &other in others {
-            let offset = position - other;
-            let distance = offset.length();
-            if distance >= guard || distance == 0.0 {
-                continue;
-            }
-            let closing_per_speed = -dir.dot(offset / distance);
-            if closing_per_speed > 0.0 {
-                let allowed = (max_speed * (distance - spacing) / (guard - spacing)).max(0.0);
-                speed = speed.min(allowed / closing_per_speed);
-            }
-        }
-        speed
-    };
-    let mut heading = command.heading;
-    let mut speed = capped(heading);
-    // Nearly stopped by a vehicle ahead: give way to starboard, as the rules of the road have
-    // it. Both vehicles of a head-on meeting turn the same way, so they pass instead of waiting
-    // for each other forever.
-    if speed < 0.5 * command.speed {
-        let starboard = wrap_angle(heading - GIVE_WAY_TURN);
-        let speed_starboard = capped(starboard);
-        if speed_starboard > speed {
-            heading = starboard;
-            speed = speed_starboard;
-        }
-    }
-    let mut push = DVec2::ZERO;
-    for &other in others {
-        let offset = position - other;
-        let distance = offset.length();
-        if distance < spacing && distance > 0.0 {
-            push += offset / distance * (max_speed * (spacing - distance) / spacing);
-        }
-    }
-    if push == DVec2::ZERO {
-        return Command { speed, heading };
-    }
-    let velocity = heading_vector(heading) * speed + push;
-    let speed = velocity.length().min(max_speed);
-    let heading = if speed > 1e-6 {
-        heading_of(velocity)
-    } else {
-        heading
-    };
-    Command { speed, heading }
+/// Another vehicle as a pilot knows it: where it is now and how it moves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Neighbour {
+    /// Its position now (dead-reckoned from its last report), m.
+    pub position: DVec2,
+    /// Its velocity, m/s (reported speed along reported heading).
+    pub velocity: DVec2,
+    /// Whether it keeps its course whatever happens (the proposed method's leader), so that
+    /// giving way to it is always this vehicle's duty.
+    pub keeps_course: bool,
 }
 
-/// How far a vehicle turns to starboard to give way, rad (30 deg).
-pub const GIVE_WAY_TURN: f64 = std::f64::consts::FRAC_PI_6;
+impl Neighbour {
+    /// A neighbour moving at `speed` along the heading of `pose`, keeping apart as this vehicle
+    /// does.
+    pub fn moving(pose: &Pose, speed: f64) -> Self {
+        Self {
+            position: pose.position,
+            velocity: heading_vector(pose.heading) * speed,
+            keeps_course: false,
+        }
+    }
+
+    /// A neighbour that keeps its course (the leader): this vehicle always gives way to it.
+    pub fn keeping_course(pose: &Pose, speed: f64) -> Self {
+        Self {
+            keeps_course: true,
+            ..Self::moving(pose, speed)
+        }
+    }
+}
+
+/// What the filter needs to know: d_min, the speeds it may command, how the vehicle answers its
+/// helm, and how far ahead it looks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeparationLimits {
+    /// d_min: the minimum distance to any other vehicle, m.
+    pub spacing: f64,
+    /// The slowest speed the filter may command, m/s.
+    pub min_speed: f64,
+    /// The fastest speed the filter may command, m/s.
+    pub max_speed: f64,
+    /// The radius of the vehicle's tightest turn, m: its yaw rate is at most speed / radius.
+    pub turning_radius: f64,
+    /// How fast the vehicle changes speed, m/s².
+    pub speed_rate: f64,
+    /// How far ahead tracks are predicted, s.
+    pub horizon_s: f64,
+    /// How far from obstacles a turn made to keep apart must keep the vehicle, m (D_min plus
+    /// the clearance margin).
+    pub clearance: f64,
+    /// How far ahead the corridor along a new heading must be clear, m (the follower's
+    /// avoidance threshold).
+    pub clear_ahead: f64,
+}
+
+/// Heading offsets tried from the desired heading, starboard first (the rules of the road: in a
+/// symmetric meeting both vehicles turn the same way, so they pass instead of mirroring).
+const HEADING_STEP_DEG: f64 = 10.0;
+const HEADING_STEPS: usize = 9;
+/// The share of the horizon over which a vehicle that has the right of way watches a
+/// neighbour: it stands on, and acts only when the give-way vehicle has not.
+const STAND_ON_FRACTION: f64 = 0.4;
+/// Speeds tried between the limits, besides the desired one.
+const SPEED_STEPS: usize = 5;
+
+/// The command nearest `desired` (in velocity) that keeps `limits.spacing` from every neighbour
+/// over the horizon, for a vehicle at `pose` moving at `speed`. Obstacle clearance comes first:
+/// another heading is taken only where the corridor of half-width `limits.clearance` is clear of
+/// the `obstacles` points for `limits.clear_ahead`, and any other command only if its predicted
+/// track gets no deeper inside that clearance than the desired command's track does (not at
+/// all, in open water). When no command keeps the spacing, the one with the least
+/// predicted violation (its depth, squared, integrated over time) is returned; inside the
+/// spacing of a neighbour already, one that does not close on it if there is one.
+/// `previous`, the command this filter returned at the last decision, is held while it still
+/// keeps the spacing.
+pub fn keep_apart(
+    pose: &Pose,
+    speed: f64,
+    desired: Command,
+    previous: Option<Command>,
+    neighbours: &[Neighbour],
+    obstacles: &[DVec2],
+    limits: &SeparationLimits,
+) -> Command {
+    let finite = pose.position.is_finite()
+        && pose.heading.is_finite()
+        && desired.speed.is_finite()
+        && desired.heading.is_finite();
+    if !finite {
+        return desired;
+    }
+    let mut prediction = Prediction::new(pose, speed, neighbours, limits);
+    if prediction.violation(desired) == 0.0 {
+        return desired;
+    }
+    // Obstacle points the vehicle could reach within the horizon.
+    let reach = limits.max_speed.max(speed) * limits.horizon_s + limits.clearance;
+    let near: Vec<DVec2> = obstacles
+        .iter()
+        .copied()
+        .filter(|p| p.distance_squared(pose.position) <= reach * reach)
+        .collect();
+    let desired_intrusion = prediction.intrusion(desired, &near, limits.clearance);
+    let obstacle_ok = |prediction: &mut Prediction<'_>, candidate: Command| {
+        (candidate.heading == desired.heading
+            || corridor_clear(pose.position, candidate.heading, limits, &near))
+            && prediction.intrusion(candidate, &near, limits.clearance) <= desired_intrusion
+    };
+    // A way round chosen at the previous decision is held while it stays clear and still one
+    // of the candidates: re-choosing from scratch every decision would cut back toward the
+    // neighbour before passing it.
+    let max_offset = HEADING_STEPS as f64 * HEADING_STEP_DEG.to_radians() + 1e-9;
+    if let Some(previous) = previous
+        && wrap_angle(previous.heading - desired.heading).abs() <= max_offset
+        && prediction.violation(previous) == 0.0
+        && obstacle_ok(&mut prediction, previous)
+    {
+        return previous;
+    }
+    let wanted = heading_vector(desired.heading) * desired.speed;
+    let low = limits.min_speed.min(limits.max_speed);
+    let speed_at = |k: usize| low + (limits.max_speed - low) * k as f64 / (SPEED_STEPS - 1) as f64;
+    // (violation, cost, command), starboard first so that ties go to starboard.
+    let mut candidates = Vec::with_capacity((2 * HEADING_STEPS + 1) * (SPEED_STEPS + 1));
+    for step in 0..=2 * HEADING_STEPS {
+        // 0, -10, +10, -20, +20, … degrees.
+        let magnitude = step.div_ceil(2) as f64 * HEADING_STEP_DEG.to_radians();
+        let offset = if step % 2 == 1 { -magnitude } else { magnitude };
+        let heading = wrap_angle(desired.heading + offset);
+        let speeds = std::iter::once(desired.speed).chain((0..SPEED_STEPS).map(speed_at));
+        for candidate_speed in speeds {
+            let candidate = Command {
+                speed: candidate_speed,
+                heading,
+            };
+            let violation = prediction.violation(candidate);
+            let cost = (heading_vector(heading) * candidate_speed - wanted).length_squared();
+            candidates.push((violation, cost, candidate));
+        }
+    }
+    // Inside d_min of someone already, headings that turn away from them are tried too, however
+    // far they are from the desired one.
+    for n in neighbours {
+        let offset = pose.position - n.position;
+        if offset.length() >= limits.spacing || offset == DVec2::ZERO {
+            continue;
+        }
+        let away = offset.y.atan2(offset.x);
+        for turn in [0.0, -0.25, 0.25, -0.5, 0.5].map(|f| f * std::f64::consts::PI) {
+            let heading = wrap_angle(away + turn);
+            for k in 0..SPEED_STEPS {
+                let candidate = Command {
+                    speed: speed_at(k),
+                    heading,
+                };
+                let violation = prediction.violation(candidate);
+                let cost = (heading_vector(heading) * candidate.speed - wanted).length_squared();
+                candidates.push((violation, cost, candidate));
+            }
+        }
+    }
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    // Inside d_min of someone already, never close on them further while anything else will
+    // do; only if nothing else will, the least violation regardless.
+    let opens = |candidate: &Command| {
+        let velocity = heading_vector(candidate.heading) * candidate.speed;
+        neighbours.iter().all(|n| {
+            let offset = n.position - pose.position;
+            offset.length() >= limits.spacing || (velocity - n.velocity).dot(offset) <= 0.0
+        })
+    };
+    for must_open in [true, false] {
+        for &(_, _, candidate) in &candidates {
+            if (!must_open || opens(&candidate)) && obstacle_ok(&mut prediction, candidate) {
+                return candidate;
+            }
+        }
+    }
+    desired
+}
+
+/// How deep (squared, summed over the predicted steps, m² s) the vehicle at `pose` moving at
+/// `speed` would get inside the spacing of the `neighbours` under `command`, with the rules of
+/// the road applied: what [`keep_apart`] minimises. 0 means the command keeps d_min.
+pub fn predicted_violation(
+    pose: &Pose,
+    speed: f64,
+    command: Command,
+    neighbours: &[Neighbour],
+    limits: &SeparationLimits,
+) -> f64 {
+    Prediction::new(pose, speed, neighbours, limits).violation(command)
+}
+
+/// Whether the vehicle at `pose` moving at `speed` keeps `limits.clearance` from every
+/// `obstacles` point over the first `limits.clear_ahead` metres of its predicted track under
+/// `command`: the corridor test of a heading, made with the turn the vehicle needs to come round
+/// to it.
+pub fn track_clear(
+    pose: &Pose,
+    speed: f64,
+    command: Command,
+    obstacles: &[DVec2],
+    limits: &SeparationLimits,
+) -> bool {
+    let mut prediction = Prediction::new(pose, speed, &[], limits);
+    prediction.predict(command);
+    let w2 = limits.clearance * limits.clearance;
+    let mut travelled = 0.0;
+    let mut previous = pose.position;
+    for position in &prediction.track {
+        travelled += position.distance(previous);
+        previous = *position;
+        if obstacles.iter().any(|p| p.distance_squared(*position) < w2) {
+            return false;
+        }
+        if travelled >= limits.clear_ahead {
+            break;
+        }
+    }
+    true
+}
+
+/// Whether a disc of radius `limits.clearance` moves `limits.clear_ahead` along `heading` from
+/// `origin` without touching any of the `obstacles` points.
+fn corridor_clear(
+    origin: DVec2,
+    heading: f64,
+    limits: &SeparationLimits,
+    obstacles: &[DVec2],
+) -> bool {
+    let dir = heading_vector(heading);
+    let w = limits.clearance;
+    obstacles.iter().all(|p| {
+        let offset = *p - origin;
+        let along = offset.dot(dir);
+        let lateral = offset.perp_dot(dir).abs();
+        let beside = (0.0..=limits.clear_ahead).contains(&along) && lateral < w;
+        !beside
+            && offset.length_squared() >= w * w
+            && (along <= limits.clear_ahead
+                || (offset - dir * limits.clear_ahead).length_squared() >= w * w)
+    })
+}
+
+/// Time step of the predicted tracks, s.
+const PREDICTION_STEP_S: f64 = 0.5;
+
+/// The vehicle's state and its neighbours', ready to score commands.
+struct Prediction<'a> {
+    pose: Pose,
+    speed: f64,
+    neighbours: &'a [Neighbour],
+    limits: SeparationLimits,
+    steps: usize,
+    stand_on_steps: usize,
+    track: Vec<DVec2>,
+}
+
+impl<'a> Prediction<'a> {
+    fn new(
+        pose: &Pose,
+        speed: f64,
+        neighbours: &'a [Neighbour],
+        limits: &SeparationLimits,
+    ) -> Self {
+        let steps = (limits.horizon_s / PREDICTION_STEP_S).ceil().max(1.0) as usize;
+        Self {
+            pose: *pose,
+            speed: if speed.is_finite() {
+                speed.max(0.0)
+            } else {
+                0.0
+            },
+            neighbours,
+            limits: *limits,
+            steps,
+            stand_on_steps: ((steps as f64 * STAND_ON_FRACTION).ceil() as usize).max(1),
+            track: Vec::with_capacity(steps),
+        }
+    }
+
+    /// The vehicle's predicted positions under `command`, one per step after the present: it
+    /// turns at no more than speed / turning radius and changes speed at no more than the
+    /// speed rate.
+    fn predict(&mut self, command: Command) {
+        let dt = PREDICTION_STEP_S;
+        let max_accel = self.limits.speed_rate * dt;
+        let mut position = self.pose.position;
+        let mut heading = self.pose.heading;
+        let mut speed = self.speed;
+        self.track.clear();
+        for _ in 0..self.steps {
+            // `max` also turns a NaN from a non-finite command into "no turn".
+            let max_turn = (speed / self.limits.turning_radius * dt).max(0.0);
+            let turn = wrap_angle(command.heading - heading).clamp(-max_turn, max_turn);
+            heading = wrap_angle(heading + turn);
+            speed += (command.speed - speed).clamp(-max_accel, max_accel);
+            position += heading_vector(heading) * (speed * dt);
+            self.track.push(position);
+        }
+    }
+
+    /// How deep, squared and summed over the predicted steps, the vehicle under `command` gets
+    /// inside the spacing of any neighbour, m² s; 0 when it keeps the spacing throughout. The present moment
+    /// is left out: no command changes it.
+    fn violation(&mut self, command: Command) -> f64 {
+        let dt = PREDICTION_STEP_S;
+        let spacing = self.limits.spacing;
+        let horizon = self.limits.horizon_s;
+        let reach = self.limits.max_speed.max(self.speed) * horizon;
+        let mut predicted = false;
+        let mut total = 0.0;
+        for n in self.neighbours {
+            // Too far to meet within the horizon, whatever either does.
+            let gap = n.position.distance(self.pose.position);
+            if gap - reach - n.velocity.length() * horizon >= spacing {
+                continue;
+            }
+            if !predicted {
+                self.predict(command);
+                predicted = true;
+            }
+            // The rules of the road: a vehicle that has the other on its starboard side gives
+            // way; the other stands on and watches only the near term. So in a symmetric
+            // crossing one passes astern of the other instead of both holding back.
+            let offset = n.position - self.pose.position;
+            let on_port = heading_vector(self.pose.heading).perp_dot(offset) > 0.0;
+            let watched = if on_port && !n.keeps_course {
+                self.stand_on_steps
+            } else {
+                self.steps
+            };
+            for (k, &position) in self.track.iter().enumerate().take(watched) {
+                let other = n.position + n.velocity * ((k + 1) as f64 * dt);
+                let distance = position.distance(other);
+                if distance < spacing {
+                    // Squared, so that passing deep inside counts for more than lingering at
+                    // the edge.
+                    total += (spacing - distance).powi(2) * dt;
+                }
+            }
+        }
+        total
+    }
+
+    /// How deep, summed over the predicted steps, the vehicle under `command` gets inside
+    /// `clearance` of the `obstacles` points, m s; 0 when it keeps the clearance throughout.
+    fn intrusion(&mut self, command: Command, obstacles: &[DVec2], clearance: f64) -> f64 {
+        self.predict(command);
+        let mut total = 0.0;
+        for position in &self.track {
+            let least = obstacles
+                .iter()
+                .map(|p| position.distance_squared(*p))
+                .fold(f64::INFINITY, f64::min)
+                .sqrt();
+            if least < clearance {
+                total += (clearance - least) * PREDICTION_STEP_S;
+            }
+        }
+        total
+    }
+}
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn limits() -> SeparationLimits {
+        SeparationLimits {
+            spacing: 10.0,
+            min_speed: 0.5,
+            max_speed: 2.5,
+            turning_radius: 25.0,
+            speed_rate: 0.2,
+            horizon_s: 15.0,
+            clearance: 11.0,
+            clear_ahead: 20.0,
+        }
+    }
+
+    fn still(x: f64, y: f64) -> Neighbour {
+        Neighbour {
+            position: DVec2::new(x, y),
+            velocity: DVec2::ZERO,
+            keeps_course: false,
+        }
+    }
+
+    const EAST: Command = Command {
+        speed: 1.5,
+        heading: 0.0,
+    };
+
     #[test]
     fn far_away_changes_nothing() {
-        let c = Command {
-            speed: 1.5,
-            heading: 0.3,
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let c = keep_apart(&pose, 1.5, EAST, None, &[still(100.0, 0.0)], &[], &limits());
+        assert_eq!(c, EAST);
+    }
+
+    #[test]
+    fn a_parallel_neighbour_beyond_d_min_changes_nothing() {
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let beside = Neighbour {
+            position: DVec2::new(0.0, 12.0),
+            velocity: DVec2::new(1.5, 0.0),
+            keeps_course: false,
         };
         assert_eq!(
-            keep_apart(DVec2::ZERO, c, &[DVec2::new(100.0, 0.0)], 10.0, 2.5),
-            c
+            keep_apart(&pose, 1.5, EAST, None, &[beside], &[], &limits()),
+            EAST
         );
     }
 
     #[test]
-    fn closing_is_slowed_inside_the_guard_and_stopped_at_d_min() {
-        // Straight at a vehicle 12.5 m ahead (guard 15, d_min 10): half of max speed allowed.
-        let c = keep_apart(
-            DVec2::ZERO,
-            Command {
-                speed: 2.5,
-                heading: 0.0,
-            },
-            &[DVec2::new(12.5, 0.0)],
-            10.0,
-            2.5,
-        );
-        assert!((c.speed - 1.25).abs() < 1e-9);
-        assert_eq!(c.heading, 0.0);
-        // At d_min, no closing at all.
-        let c = keep_apart(
-            DVec2::ZERO,
-            Command {
-                speed: 2.0,
-                heading: 0.0,
-            },
-            &[DVec2::new(10.0, 0.0)],
-            10.0,
-            2.5,
-        );
-        assert!(c.speed < 1e-9);
-        // Moving away is never slowed.
-        let c = keep_apart(
-            DVec2::ZERO,
-            Command {
-                speed: 2.0,
-                heading: 3.1,
-            },
-            &[DVec2::new(11.0, 0.0)],
-            10.0,
-            2.5,
-        );
-        assert_eq!(c.speed, 2.0);
+    fn a_crossing_neighbour_on_the_starboard_side_is_given_room() {
+        // It crosses our track from starboard, 25 m ahead, in 17 s; we would meet it there.
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let crossing = Neighbour {
+            position: DVec2::new(25.0, -25.0),
+            velocity: DVec2::new(0.0, 1.5),
+            keeps_course: false,
+        };
+        let neighbours = [crossing];
+        let mut prediction = Prediction::new(&pose, 1.5, &neighbours, &limits());
+        assert!(prediction.violation(EAST) > 0.0);
+        let c = keep_apart(&pose, 1.5, EAST, None, &[crossing], &[], &limits());
+        assert_ne!(c, EAST);
+        assert_eq!(prediction.violation(c), 0.0, "{c:?}");
+    }
+
+    #[test]
+    fn from_port_it_stands_on_unless_the_other_keeps_course() {
+        // The mirror image: the other has us on its starboard side, so it gives way and we
+        // stand on...
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let crossing = Neighbour {
+            position: DVec2::new(25.0, 25.0),
+            velocity: DVec2::new(0.0, -1.5),
+            keeps_course: false,
+        };
+        let c = keep_apart(&pose, 1.5, EAST, None, &[crossing], &[], &limits());
+        assert_eq!(c, EAST);
+        // ...but a leader keeps its course, so we give way to it from either side.
+        let leader = Neighbour {
+            keeps_course: true,
+            ..crossing
+        };
+        let c = keep_apart(&pose, 1.5, EAST, None, &[leader], &[], &limits());
+        assert_ne!(c, EAST);
     }
 
     #[test]
     fn head_on_gives_way_to_starboard() {
-        let c = keep_apart(
-            DVec2::ZERO,
-            Command {
-                speed: 1.5,
-                heading: 0.0,
-            },
-            &[DVec2::new(10.5, 0.0)],
-            10.0,
-            2.5,
-        );
-        assert!((c.heading + GIVE_WAY_TURN).abs() < 1e-12);
-        assert!(c.speed > 0.0);
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let head_on = Neighbour {
+            position: DVec2::new(40.0, 0.0),
+            velocity: DVec2::new(-1.5, 0.0),
+            keeps_course: false,
+        };
+        let c = keep_apart(&pose, 1.5, EAST, None, &[head_on], &[], &limits());
+        assert!(c.heading < 0.0, "{c:?}");
     }
 
     #[test]
-    fn inside_d_min_moves_away() {
-        let c = keep_apart(
-            DVec2::ZERO,
-            Command {
-                speed: 1.0,
-                heading: 0.0,
-            },
-            &[DVec2::new(5.0, 0.0)],
-            10.0,
-            2.5,
+    fn it_does_not_turn_toward_an_obstacle_to_keep_apart() {
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let ahead = still(20.0, 0.0);
+        // Walls 12 m to port and to starboard: any turn brings the track within 11 m of one, so
+        // the filter can only change speed.
+        let walls: Vec<DVec2> = (0..60)
+            .flat_map(|i| [DVec2::new(i as f64, 12.0), DVec2::new(i as f64, -12.0)])
+            .collect();
+        let c = keep_apart(&pose, 1.5, EAST, None, &[ahead], &walls, &limits());
+        assert_eq!(c.heading, EAST.heading);
+        assert!(c.speed < EAST.speed);
+        // In open water it finds a command that keeps d_min.
+        let c = keep_apart(&pose, 1.5, EAST, None, &[ahead], &[], &limits());
+        let neighbours = [ahead];
+        let mut prediction = Prediction::new(&pose, 1.5, &neighbours, &limits());
+        assert_eq!(prediction.violation(c), 0.0, "{c:?}");
+    }
+
+    #[test]
+    fn inside_d_min_it_gets_out_as_fast_as_it_can() {
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let close = still(5.0, 0.0);
+        let c = keep_apart(&pose, 1.0, EAST, None, &[close], &[], &limits());
+        let neighbours = [close];
+        let mut prediction = Prediction::new(&pose, 1.0, &neighbours, &limits());
+        assert!(
+            prediction.violation(c) < prediction.violation(EAST),
+            "{c:?}"
         );
-        assert!((heading_vector(c.heading) * c.speed).x < 0.0);
     }
 }

@@ -89,7 +89,7 @@ fn a_follower_avoids_on_its_own_ignoring_the_leader_circle() {
 }
 
 #[test]
-fn a_follower_keeps_apart_from_a_close_vehicle() {
+fn a_follower_does_not_close_on_a_vehicle_inside_d_min() {
     let leader = leader();
     let mut scan = ScriptedScan::open_water(60.0, 64);
     let pose = Pose::new(p(-40.0, 10.0), 0.0);
@@ -108,8 +108,12 @@ fn a_follower_keeps_apart_from_a_close_vehicle() {
         &observe(0.0, pose, 1.5, &ping, &hulls, &inbox),
         &mut Vec::new(),
     );
-    // 7 m behind it, inside d_min = 10 m: the command backs off along x.
-    assert!((heading_vector(d.command.heading) * d.command.speed).x < 0.0);
+    // 7 m behind it, inside d_min = 10 m: the command does not close on it.
+    assert!(
+        (heading_vector(d.command.heading) * d.command.speed).x <= 0.0,
+        "{:?}",
+        d.command
+    );
 }
 
 #[test]

@@ -36,6 +36,9 @@ fn fields_positive() -> Vec<(&'static str, Setter)> {
         ("established_tolerance", |p, v| p.established_tolerance = v),
         ("arrival_radius", |p, v| p.arrival_radius = v),
         ("waypoint_radius", |p, v| p.waypoint_radius = v),
+        ("turning_radius", |p, v| p.turning_radius = v),
+        ("speed_rate", |p, v| p.speed_rate = v),
+        ("separation_horizon_s", |p, v| p.separation_horizon_s = v),
     ]
 }
 

@@ -519,45 +519,62 @@ fn another_vehicle_inside_d_min_ahead_is_not_closed_on() {
 }
 
 #[test]
-fn another_vehicle_inside_the_guard_is_closed_on_only_slowly() {
+fn a_slower_vehicle_ahead_is_not_closed_on_within_d_min() {
     let params = params();
     let leader = leader_east(triangle());
-    let pose = Pose::new(p(50.0, 15.0), 0.0);
-    // 12 m ahead: beyond d_min, inside the guard 1.5 d_min = 15 m.
-    let other = Pose::new(p(62.0, 15.0), 0.0);
+    // The follower is far behind its slot, so it wants to go fast; another vehicle crawls east
+    // 15 m ahead of it, right on its track.
+    let mut pose = Pose::new(p(30.0, 10.0), 0.0);
+    let mut speed = 1.5;
+    let mut other = Pose::new(p(45.0, 10.0), 0.0);
+    let other_speed = 0.8;
     let mut pilot = follower();
     let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
-    let d = tick(
-        &mut pilot,
-        &mut sonar,
-        0.0,
-        pose,
-        1.5,
-        &[leader.pose_at(0.0), other],
-        &[leader.broadcast(0.0), member(2, 0.0, other, 0.0)],
-    )
-    .decision;
-    let toward = (other.position - pose.position).normalize();
-    let closing = velocity(&d.command).dot(toward);
-    let distance = other.position.distance(pose.position);
-    let guard = shoal_behavior::GUARD_FACTOR * params.vehicle_spacing;
-    let allowed =
-        params.max_speed * (distance - params.vehicle_spacing) / (guard - params.vehicle_spacing);
-    assert!(closing <= allowed + 1e-9, "closing {closing} > {allowed}");
-    // Without the other vehicle it would have gone faster.
+    let mut closest = f64::INFINITY;
+    let mut first = None;
+    for k in 0..120 {
+        let t = k as f64 * DT;
+        closest = closest.min(pose.position.distance(other.position));
+        let d = tick(
+            &mut pilot,
+            &mut sonar,
+            t,
+            pose,
+            speed,
+            &[leader.pose_at(t), other],
+            &[leader.broadcast(t), member(2, t, other, other_speed)],
+        )
+        .decision;
+        assert_sane(&d.command, &params);
+        first.get_or_insert(d.command);
+        pose = step(&pose, &d.command, DT);
+        speed = d.command.speed;
+        other.position.x += other_speed * DT;
+    }
+    assert!(
+        closest >= params.vehicle_spacing,
+        "came within {closest} m of the vehicle ahead (d_min {} m)",
+        params.vehicle_spacing
+    );
+    // Without the other vehicle it would have gone faster than the first command did.
     let mut alone = follower();
     let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    let start = Pose::new(p(30.0, 10.0), 0.0);
     let free = tick(
         &mut alone,
         &mut sonar,
         0.0,
-        pose,
+        start,
         1.5,
         &[leader.pose_at(0.0)],
         &[leader.broadcast(0.0)],
     )
     .decision;
-    assert!(free.command.speed > d.command.speed);
+    let first = first.expect("ticked");
+    assert!(
+        velocity(&free.command).x > velocity(&first).x,
+        "free {free:?} vs {first:?}"
+    );
 }
 
 /// Runs two followers from `starts` for 80 s; their slots are on the far side of each other, so
@@ -642,7 +659,7 @@ fn converging_followers_keep_d_min_apart() {
         );
         let (closest, _) = crossing_run(true, starts);
         assert!(
-            closest >= 0.8 * d_min,
+            closest >= d_min,
             "{starts:?}: followers came within {closest} m (d_min {d_min} m)"
         );
     }
@@ -668,20 +685,21 @@ fn mirror_symmetric_crossing_followers_do_not_deadlock() {
     }
 }
 
-/// A formation whose single slot is 12 m straight behind the leader (a custom shape, so the
-/// follower never switches to following).
+/// A formation whose single slot is 30 m straight behind the leader (a custom shape, so the
+/// follower never switches to following, and far enough astern that closing up to it never
+/// comes near d_min).
 fn close_astern() -> Formation {
-    Formation::new(FormationKind::Custom, vec![Slot::new(12.0, PI)]).expect("valid")
+    Formation::new(FormationKind::Custom, vec![Slot::new(30.0, PI)]).expect("valid")
 }
 
 #[test]
 fn the_leaders_own_sonar_return_ahead_does_not_trigger_avoidance() {
     let params = params();
-    // 20 m astern of the leader, the slot 8 m ahead: the leader is in the fan, on the beam along
+    // 38 m astern of the leader, the slot 8 m ahead: the leader is in the fan, on the beam along
     // the first sector heading to port of dead ahead (a 0.2 m wide hull seen end-on must lie on a
     // beam to be seen).
-    let pose = Pose::new(p(80.0, 0.0), 0.0);
-    let lateral = 20.0 * crate::first_port_sector_bearing().tan();
+    let pose = Pose::new(p(62.0, 0.0), 0.0);
+    let lateral = 38.0 * crate::first_port_sector_bearing().tan();
     let leader = ScriptedLeader::new(Pose::new(p(100.0, lateral), 0.0), 1.5, close_astern());
     let slot = slot_target(&leader, 0.0);
     let aim = slot + p(params.lookahead, 0.0);
@@ -704,7 +722,7 @@ fn the_leaders_own_sonar_return_ahead_does_not_trigger_avoidance() {
     // Control: an obstacle (not a vehicle) 15 m ahead on the same line is avoided.
     let mut pilot = follower();
     let mut sonar = ScriptedScan::new(
-        vec![Obstacle::circle(p(95.0, lateral * 0.75), 0.8).expect("circle")],
+        vec![Obstacle::circle(p(77.0, lateral * 15.0 / 38.0), 0.8).expect("circle")],
         SONAR_RANGE,
         SECTORS,
     );

@@ -227,3 +227,61 @@ fn coincident_returns_make_a_point_hull() {
     let hull = shoal_geom::Hull::from_points(&[p(1.0, 2.0); 3]).expect("finite points");
     assert_eq!(hull.vertices(), &[p(1.0, 2.0)]);
 }
+
+/// A neighbour relative to the vehicle: offset, heading, speed, and whether it keeps its course.
+fn neighbour_strategy() -> impl Strategy<Value = shoal_behavior::Neighbour> {
+    (
+        -60.0..60.0f64,
+        -60.0..60.0f64,
+        -PI..PI,
+        0.0..2.5f64,
+        any::<bool>(),
+    )
+        .prop_map(|(dx, dy, heading, speed, keeps_course)| {
+            let pose = Pose::new(p(dx, dy), heading);
+            if keeps_course {
+                shoal_behavior::Neighbour::keeping_course(&pose, speed)
+            } else {
+                shoal_behavior::Neighbour::moving(&pose, speed)
+            }
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, rng_seed: RngSeed::Fixed(7), ..ProptestConfig::default() })]
+
+    /// Keeping apart always returns something the autopilot can fly, leaves a command that keeps
+    /// d_min alone, and never makes the predicted violation worse than the desired command's
+    /// (when nobody is inside d_min already, where getting out may first cost depth).
+    #[test]
+    fn keeping_apart_is_sane_and_never_worse(
+        neighbours in proptest::collection::vec(neighbour_strategy(), 0..5),
+        heading in -PI..PI,
+        desired_heading in -PI..PI,
+        desired_speed in 0.5..2.5f64,
+        speed in 0.0..2.5f64,
+        wall in proptest::option::of((-40.0..40.0f64, -40.0..40.0f64)),
+    ) {
+        let params = params();
+        let limits = params.separation_limits(params.min_speed);
+        let pose = Pose::new(p(0.0, 0.0), heading);
+        let desired = shoal_behavior::Command { speed: desired_speed, heading: desired_heading };
+        let obstacles: Vec<DVec2> = wall
+            .map(|(x, y)| (0..20).map(|i| p(x + i as f64, y)).collect())
+            .unwrap_or_default();
+        let out = shoal_behavior::keep_apart(&pose, speed, desired, None, &neighbours, &obstacles, &limits);
+        assert_sane(&out, &params);
+        let before = shoal_behavior::predicted_violation(&pose, speed, desired, &neighbours, &limits);
+        let after = shoal_behavior::predicted_violation(&pose, speed, out, &neighbours, &limits);
+        if before == 0.0 {
+            prop_assert_eq!(out, desired);
+        }
+        let inside = neighbours.iter().any(|n| n.position.length() < limits.spacing);
+        if !inside {
+            prop_assert!(after <= before, "{after} > {before}: {out:?}");
+        }
+        if neighbours.is_empty() {
+            prop_assert_eq!(out, desired);
+        }
+    }
+}

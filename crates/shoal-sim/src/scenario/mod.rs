@@ -515,6 +515,9 @@ impl Scenario {
             established_tolerance: b.established_tolerance,
             arrival_radius: b.arrival_radius,
             waypoint_radius: b.waypoint_radius,
+            turning_radius: b.turning_radius,
+            speed_rate: b.speed_rate,
+            separation_horizon_s: b.separation_horizon_s,
         }
         .validate()
         .map_err(|e| match &e {

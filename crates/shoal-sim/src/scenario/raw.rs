@@ -312,6 +312,9 @@ pub struct RawBehavior {
     pub established_tolerance: f64,
     pub arrival_radius: f64,
     pub waypoint_radius: f64,
+    pub turning_radius: f64,
+    pub speed_rate: f64,
+    pub separation_horizon_s: f64,
     /// Formation deviation below which the formation counts as recovered, m (7.5 in the paper).
     pub recovery_threshold: f64,
 }
@@ -339,6 +342,9 @@ impl Default for RawBehavior {
             established_tolerance: d.established_tolerance,
             arrival_radius: d.arrival_radius,
             waypoint_radius: d.waypoint_radius,
+            turning_radius: d.turning_radius,
+            speed_rate: d.speed_rate,
+            separation_horizon_s: d.separation_horizon_s,
             recovery_threshold: 7.5,
         }
     }

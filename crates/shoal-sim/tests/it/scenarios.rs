@@ -6,7 +6,8 @@ use shoal_sim::shoal_behavior::formation::FormationKind;
 use crate::run_bundled;
 
 /// No collision, every vehicle at its goal, every vehicle at least D_min from every obstacle,
-/// and, for groups, a finite recovery time whenever an avoidance episode happened.
+/// and, for groups, every pair at least d_min apart and a finite recovery time whenever an
+/// avoidance episode happened.
 fn assert_clean_run(name: &str) {
     let (scenario, recording, m) = run_bundled(name);
     assert_eq!(m.outcome, "reached", "{name}: {}", m.outcome_detail);
@@ -26,6 +27,12 @@ fn assert_clean_run(name: &str) {
         );
     }
     if scenario.vehicles.len() > 1 {
+        let d_min = scenario.behavior.vehicle_spacing;
+        let closest = m.min_inter_vehicle_distance_m.expect("a group has pairs");
+        assert!(
+            closest >= d_min,
+            "{name}: two vehicles came within {closest:.2} m of each other (d_min {d_min} m)"
+        );
         let avoided = recording.tracks.iter().any(|t| t.behavior_time_s[1] > 0.0);
         if avoided {
             let r = m.formation_recovery_time_s;
