@@ -134,7 +134,8 @@ pub fn keep_apart(
     let wanted = heading_vector(desired.heading) * desired.speed;
     let low = limits.min_speed.min(limits.max_speed);
     let speed_at = |k: usize| low + (limits.max_speed - low) * k as f64 / (SPEED_STEPS - 1) as f64;
-    // (violation, cost, command), starboard first so that ties go to starboard.
+    // (violation, cost, command), starboard first so that ties go to starboard. Violations are
+    // predicted lazily: most of the time one of the nearest commands keeps the spacing.
     let mut candidates = Vec::with_capacity((2 * HEADING_STEPS + 1) * (SPEED_STEPS + 1));
     for step in 0..=2 * HEADING_STEPS {
         // 0, -10, +10, -20, +20, … degrees.
@@ -147,9 +148,8 @@ pub fn keep_apart(
                 speed: candidate_speed,
                 heading,
             };
-            let violation = prediction.violation(candidate);
             let cost = (heading_vector(heading) * candidate_speed - wanted).length_squared();
-            candidates.push((violation, cost, candidate));
+            candidates.push((None, cost, candidate));
         }
     }
     // Inside d_min of someone already, headings that turn away from them are tried too, however
@@ -167,13 +167,11 @@ pub fn keep_apart(
                     speed: speed_at(k),
                     heading,
                 };
-                let violation = prediction.violation(candidate);
                 let cost = (heading_vector(heading) * candidate.speed - wanted).length_squared();
-                candidates.push((violation, cost, candidate));
+                candidates.push((None, cost, candidate));
             }
         }
     }
-    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     // Inside d_min of someone already, never close on them further while anything else will
     // do; only if nothing else will, the least violation regardless.
     let opens = |candidate: &Command| {
@@ -183,6 +181,22 @@ pub fn keep_apart(
             offset.length() >= limits.spacing || (velocity - n.velocity).dot(offset) <= 0.0
         })
     };
+    // The nearest command that keeps the spacing, if any: the same as the first of the full
+    // ranking below, found without predicting every candidate.
+    candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for entry in &mut candidates {
+        let violation = prediction.violation(entry.2);
+        entry.0 = Some(violation);
+        if violation == 0.0 && opens(&entry.2) && obstacle_ok(&mut prediction, entry.2) {
+            return entry.2;
+        }
+    }
+    let violation = |entry: &(Option<f64>, f64, Command)| entry.0.unwrap_or(f64::INFINITY);
+    candidates.sort_by(|a, b| {
+        violation(a)
+            .total_cmp(&violation(b))
+            .then(a.1.total_cmp(&b.1))
+    });
     for must_open in [true, false] {
         for &(_, _, candidate) in &candidates {
             if (!must_open || opens(&candidate)) && obstacle_ok(&mut prediction, candidate) {
@@ -217,6 +231,17 @@ pub fn track_clear(
     obstacles: &[DVec2],
     limits: &SeparationLimits,
 ) -> bool {
+    // Only points within reach of the first `clear_ahead` metres can be touched.
+    let reach = limits.clear_ahead + limits.clearance;
+    let near: Vec<DVec2> = obstacles
+        .iter()
+        .copied()
+        .filter(|p| p.distance_squared(pose.position) <= reach * reach)
+        .collect();
+    if near.is_empty() {
+        return true;
+    }
+    let obstacles = &near;
     let mut prediction = Prediction::new(pose, speed, &[], limits);
     prediction.predict(command);
     let w2 = limits.clearance * limits.clearance;
@@ -301,16 +326,20 @@ impl<'a> Prediction<'a> {
         let dt = PREDICTION_STEP_S;
         let max_accel = self.limits.speed_rate * dt;
         let mut position = self.pose.position;
-        let mut heading = self.pose.heading;
+        let mut heading = wrap_angle(self.pose.heading);
+        let mut dir = heading_vector(heading);
         let mut speed = self.speed;
         self.track.clear();
         for _ in 0..self.steps {
             // `max` also turns a NaN from a non-finite command into "no turn".
             let max_turn = (speed / self.limits.turning_radius * dt).max(0.0);
             let turn = wrap_angle(command.heading - heading).clamp(-max_turn, max_turn);
-            heading = wrap_angle(heading + turn);
+            if turn != 0.0 {
+                heading = wrap_angle(heading + turn);
+                dir = heading_vector(heading);
+            }
             speed += (command.speed - speed).clamp(-max_accel, max_accel);
-            position += heading_vector(heading) * (speed * dt);
+            position += dir * (speed * dt);
             self.track.push(position);
         }
     }
