@@ -28,6 +28,39 @@ fn near_any(p: DVec2, vehicles: &[DVec2], radius: f64) -> bool {
         .any(|v| v.distance_squared(p) <= radius * radius)
 }
 
+/// The sample indices k in 1..steps whose points `a.lerp(b, k / steps)` may lie within `radius`
+/// of `center` (a hair more, never fewer), or `None`.
+fn indices_within(
+    a: DVec2,
+    b: DVec2,
+    steps: usize,
+    center: DVec2,
+    radius: f64,
+) -> Option<(usize, usize)> {
+    if steps < 2 {
+        return None;
+    }
+    // |a + t (b - a) - center|^2 = radius^2, solved for t.
+    let d = b - a;
+    let f = a - center;
+    let (qa, qb, qc) = (
+        d.length_squared(),
+        2.0 * f.dot(d),
+        f.length_squared() - radius * radius,
+    );
+    let disc = qb * qb - 4.0 * qa * qc;
+    if !(qa > 0.0 && disc >= 0.0) {
+        return None;
+    }
+    let root = disc.sqrt();
+    let (t0, t1) = ((-qb - root) / (2.0 * qa), (-qb + root) / (2.0 * qa));
+    let n = steps as f64;
+    // One index of slack either side absorbs rounding.
+    let first = ((t0 * n).floor() - 1.0).max(1.0);
+    let last = ((t1 * n).ceil() + 1.0).min(n - 1.0);
+    (first <= last).then_some((first as usize, last as usize))
+}
+
 impl ObstacleView {
     /// Rebuilds the view from a scan and the perceived hulls, ignoring returns and hulls within
     /// [`VEHICLE_MASK_RADIUS`] of the `vehicles`, and hulls beyond `reach` of `origin`.
@@ -55,6 +88,9 @@ impl ObstacleView {
             }
             self.hull_ids.push(id);
             let n = vertices.len();
+            // A long wall is sampled only where it comes within twice the reach: no query of
+            // the view looks that far, so leaving the rest out changes no answer.
+            let sampled = 2.0 * reach;
             for i in 0..n {
                 let (a, b) = (vertices[i], vertices[(i + 1) % n]);
                 let steps = if n == 1 {
@@ -63,8 +99,10 @@ impl ObstacleView {
                     (a.distance(b) / EDGE_SAMPLE_SPACING).ceil() as usize
                 };
                 self.points.push(a);
-                for k in 1..steps {
-                    self.points.push(a.lerp(b, k as f64 / steps as f64));
+                if let Some((first, last)) = indices_within(a, b, steps, origin, sampled) {
+                    for k in first..=last {
+                        self.points.push(a.lerp(b, k as f64 / steps as f64));
+                    }
                 }
             }
         }
