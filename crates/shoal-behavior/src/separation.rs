@@ -104,7 +104,7 @@ pub fn keep_apart(
         return desired;
     }
     let mut prediction = Prediction::new(pose, speed, neighbours, limits);
-    if prediction.violation(desired) == 0.0 {
+    if !prediction.violates(desired) {
         return desired;
     }
     // Obstacle points the vehicle could reach within the horizon.
@@ -126,7 +126,7 @@ pub fn keep_apart(
     let max_offset = HEADING_STEPS as f64 * HEADING_STEP_DEG.to_radians() + 1e-9;
     if let Some(previous) = previous
         && wrap_angle(previous.heading - desired.heading).abs() <= max_offset
-        && prediction.violation(previous) == 0.0
+        && !prediction.violates(previous)
         && obstacle_ok(&mut prediction, previous)
     {
         return previous;
@@ -184,12 +184,16 @@ pub fn keep_apart(
     // The nearest command that keeps the spacing, if any: the same as the first of the full
     // ranking below, found without predicting every candidate.
     candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
-    for entry in &mut candidates {
-        let violation = prediction.violation(entry.2);
-        entry.0 = Some(violation);
-        if violation == 0.0 && opens(&entry.2) && obstacle_ok(&mut prediction, entry.2) {
-            return entry.2;
+    for &(_, _, candidate) in &candidates {
+        if !prediction.violates(candidate)
+            && opens(&candidate)
+            && obstacle_ok(&mut prediction, candidate)
+        {
+            return candidate;
         }
+    }
+    for entry in &mut candidates {
+        entry.0 = Some(prediction.violation(entry.2));
     }
     let violation = |entry: &(Option<f64>, f64, Command)| entry.0.unwrap_or(f64::INFINITY);
     candidates.sort_by(|a, b| {
@@ -293,6 +297,8 @@ struct Prediction<'a> {
     limits: SeparationLimits,
     steps: usize,
     stand_on_steps: usize,
+    /// The vehicle's heading as a unit vector.
+    dir: DVec2,
     track: Vec<DVec2>,
 }
 
@@ -315,6 +321,7 @@ impl<'a> Prediction<'a> {
             limits: *limits,
             steps,
             stand_on_steps: ((steps as f64 * STAND_ON_FRACTION).ceil() as usize).max(1),
+            dir: heading_vector(pose.heading),
             track: Vec::with_capacity(steps),
         }
     }
@@ -348,6 +355,16 @@ impl<'a> Prediction<'a> {
     /// inside the spacing of any neighbour, m² s; 0 when it keeps the spacing throughout. The present moment
     /// is left out: no command changes it.
     fn violation(&mut self, command: Command) -> f64 {
+        self.violation_until(command, false)
+    }
+
+    /// Whether the vehicle under `command` gets inside the spacing of any neighbour at all:
+    /// [`Prediction::violation`] > 0, stopping at the first step that does.
+    fn violates(&mut self, command: Command) -> bool {
+        self.violation_until(command, true) > 0.0
+    }
+
+    fn violation_until(&mut self, command: Command, first: bool) -> f64 {
         let dt = PREDICTION_STEP_S;
         let spacing = self.limits.spacing;
         let horizon = self.limits.horizon_s;
@@ -368,7 +385,7 @@ impl<'a> Prediction<'a> {
             // way; the other stands on and watches only the near term. So in a symmetric
             // crossing one passes astern of the other instead of both holding back.
             let offset = n.position - self.pose.position;
-            let on_port = heading_vector(self.pose.heading).perp_dot(offset) > 0.0;
+            let on_port = self.dir.perp_dot(offset) > 0.0;
             let watched = if on_port && !n.keeps_course {
                 self.stand_on_steps
             } else {
@@ -376,11 +393,14 @@ impl<'a> Prediction<'a> {
             };
             for (k, &position) in self.track.iter().enumerate().take(watched) {
                 let other = n.position + n.velocity * ((k + 1) as f64 * dt);
-                let distance = position.distance(other);
-                if distance < spacing {
+                let d2 = position.distance_squared(other);
+                if d2 < spacing * spacing {
                     // Squared, so that passing deep inside counts for more than lingering at
                     // the edge.
-                    total += (spacing - distance).powi(2) * dt;
+                    total += (spacing - d2.sqrt()).powi(2) * dt;
+                    if first && total > 0.0 {
+                        return total;
+                    }
                 }
             }
         }
