@@ -272,7 +272,7 @@ impl Hull {
         std::mem::swap(&mut scratch.points, &mut scratch.outline);
         simplify(
             &mut scratch.points,
-            &mut scratch.sags,
+            &mut scratch.simplify,
             Self::SIMPLIFY_TOLERANCE,
         );
         let points = std::mem::take(&mut scratch.points);
@@ -286,26 +286,48 @@ impl Hull {
     pub const SIMPLIFY_TOLERANCE: f64 = 0.2;
 }
 
-/// Drops, one at a time, the vertex nearest the chord of its two neighbours while that distance
-/// is below `tolerance` (never below three vertices). Only the two neighbours of a dropped vertex
-/// change their distance, so only theirs are recomputed.
-fn simplify(v: &mut Vec<DVec2>, sags: &mut Vec<f64>, tolerance: f64) {
-    // How far a vertex stands off the segment between its neighbours (not the infinite line: on
-    // a sliver hull the end vertices lie on that line's extension).
-    let sag = |v: &[DVec2], i: usize| {
+/// Drops, one at a time, the vertex whose removal cuts least off the polygon while that cut is
+/// below `tolerance` (never below three vertices). The cut of dropping a vertex is the farthest
+/// any vertex between its two neighbours (itself and those dropped before) stands off the
+/// neighbours' chord, so however many are dropped, every original vertex stays within
+/// `tolerance` of the result. Only the two neighbours of a dropped vertex change their cut, so
+/// only theirs are recomputed.
+fn simplify(v: &mut Vec<DVec2>, scratch: &mut SimplifyScratch, tolerance: f64) {
+    let SimplifyScratch {
+        sags,
+        original,
+        index,
+    } = scratch;
+    original.clear();
+    original.extend_from_slice(v);
+    index.clear();
+    index.extend(0..v.len());
+    let total = original.len();
+    // The farthest the original vertices strictly between kept vertices `i - 1` and `i + 1`
+    // stand off the segment joining those two (not the infinite line: on a sliver hull the end
+    // vertices lie on that line's extension).
+    let cut = |v: &[DVec2], index: &[usize], i: usize| {
         let n = v.len();
-        let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+        let (before, after) = ((i + n - 1) % n, (i + 1) % n);
+        let (a, b) = (v[before], v[after]);
         let chord = b - a;
         let len2 = chord.length_squared();
-        let t = if len2 > 0.0 {
-            ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        p.distance(a + chord * t)
+        let mut j = (index[before] + 1) % total;
+        let mut worst = 0.0f64;
+        while j != index[after] {
+            let p = original[j];
+            let t = if len2 > 0.0 {
+                ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            worst = worst.max(p.distance(a + chord * t));
+            j = (j + 1) % total;
+        }
+        worst
     };
     sags.clear();
-    sags.extend((0..v.len()).map(|i| sag(v, i)));
+    sags.extend((0..v.len()).map(|i| cut(v, index, i)));
     while v.len() > 3 {
         // The first of the smallest, as a scan in order finds it.
         let (i, d) =
@@ -318,12 +340,21 @@ fn simplify(v: &mut Vec<DVec2>, sags: &mut Vec<f64>, tolerance: f64) {
         }
         v.remove(i);
         sags.remove(i);
+        index.remove(i);
         let n = v.len();
         let before = (i + n - 1) % n;
         let after = i % n;
-        sags[before] = sag(v, before);
-        sags[after] = sag(v, after);
+        sags[before] = cut(v, index, before);
+        sags[after] = cut(v, index, after);
     }
+}
+
+/// Buffers of [`simplify`].
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SimplifyScratch {
+    sags: Vec<f64>,
+    original: Vec<DVec2>,
+    index: Vec<usize>,
 }
 
 /// Which shape an outline is.
@@ -341,7 +372,7 @@ pub(crate) struct HullScratch {
     outline: Vec<DVec2>,
     /// Input points assembled by the caller (merging, clustering).
     pub(crate) points: Vec<DVec2>,
-    sags: Vec<f64>,
+    simplify: SimplifyScratch,
     quickhull: QuickHull,
 }
 

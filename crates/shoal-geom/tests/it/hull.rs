@@ -128,6 +128,28 @@ proptest! {
 }
 
 #[test]
+fn dropping_vertices_one_by_one_never_cuts_deeper_than_the_tolerance() {
+    // Dropping vertices one at a time, each judged only against its current neighbours, used to
+    // leave an earlier-dropped vertex 0.205 m outside the result.
+    let a = Hull::from_points(&[
+        DVec2::new(-5.4229, -19.4386),
+        DVec2::new(-14.3943, -19.2671),
+    ])
+    .unwrap();
+    let b = Hull::from_points(&[
+        DVec2::new(6.1621, -19.4306),
+        DVec2::new(-16.9548, -19.0369),
+        DVec2::new(0.0, 0.0),
+    ])
+    .unwrap();
+    let m = a.merged(&b);
+    for v in a.vertices().iter().chain(b.vertices()) {
+        let d = m.distance_to_point(*v);
+        assert!(d <= Hull::SIMPLIFY_TOLERANCE + 1e-9, "{v:?} is {d} m out");
+    }
+}
+
+#[test]
 fn a_circle_seen_many_times_keeps_few_vertices() {
     let mut hull = Hull::from_points(&[DVec2::new(10.0, 0.0)]).unwrap();
     for k in 0..2000 {

@@ -65,27 +65,41 @@ fn reference_merged(a: &[DVec2], b: &[DVec2]) -> Vec<DVec2> {
     if v.len() <= 3 {
         return v;
     }
-    let sag = |v: &[DVec2], i: usize| {
-        let n = v.len();
-        let (a, p, b) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+    // A vertex's cut: the farthest any original vertex strictly between its two kept neighbours
+    // stands off their chord (segment).
+    let original = v.clone();
+    let total = original.len();
+    let mut kept: Vec<usize> = (0..total).collect();
+    let cut = |kept: &[usize], i: usize| {
+        let n = kept.len();
+        let (before, after) = (kept[(i + n - 1) % n], kept[(i + 1) % n]);
+        let (a, b) = (original[before], original[after]);
         let chord = b - a;
         let len2 = chord.length_squared();
-        let t = if len2 > 0.0 {
-            ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        p.distance(a + chord * t)
+        let mut worst = 0.0f64;
+        let mut j = (before + 1) % total;
+        while j != after {
+            let p = original[j];
+            let t = if len2 > 0.0 {
+                ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            worst = worst.max(p.distance(a + chord * t));
+            j = (j + 1) % total;
+        }
+        worst
     };
-    while v.len() > 3 {
-        let (i, d) = (0..v.len())
-            .map(|i| (i, sag(&v, i)))
+    while kept.len() > 3 {
+        let (i, d) = (0..kept.len())
+            .map(|i| (i, cut(&kept, i)))
             .fold((0, f64::INFINITY), |b, c| if c.1 < b.1 { c } else { b });
         if d >= Hull::SIMPLIFY_TOLERANCE {
             break;
         }
-        v.remove(i);
+        kept.remove(i);
     }
+    v = kept.iter().map(|&k| original[k]).collect();
     reference_from_points(&v).unwrap()
 }
 
