@@ -94,6 +94,9 @@ pub struct Obstacle {
     aabb: Aabb,
     bounding_center: DVec2,
     bounding_radius: f64,
+    /// The corners of a rectangle or convex polygon (empty for other shapes): from outside, the
+    /// obstacle lies between the bearings of these.
+    convex_corners: Vec<DVec2>,
 }
 
 fn finite(field: &'static str, value: f64) -> Result<f64, ShapeError> {
@@ -167,6 +170,7 @@ impl Obstacle {
             aabb,
             bounding_center: center,
             bounding_radius: radius,
+            convex_corners: Vec::new(),
         })
     }
 
@@ -190,6 +194,9 @@ impl Obstacle {
             aabb,
             bounding_center: center,
             bounding_radius: half_extents.length(),
+            convex_corners: [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                .map(|(sx, sy)| iso.transform_point(DVec2::new(sx, sy) * half_extents))
+                .to_vec(),
         })
     }
 
@@ -253,12 +260,17 @@ impl Obstacle {
             let indices = (0..n as u32).map(|i| [i, (i + 1) % n as u32]).collect();
             Collider::Concave(Polyline::new(loop_.clone(), Some(indices)))
         };
+        let convex_corners = match collider {
+            Collider::Convex(_) => loop_.clone(),
+            _ => Vec::new(),
+        };
         Ok(Self {
             shape: ObstacleShape::Polygon { vertices: loop_ },
             collider,
             aabb,
             bounding_center,
             bounding_radius,
+            convex_corners,
         })
     }
 
@@ -279,6 +291,11 @@ impl Obstacle {
     /// A circle containing the whole obstacle: `(centre, radius)`. Used for angular culling.
     pub fn bounding_circle(&self) -> (DVec2, f64) {
         (self.bounding_center, self.bounding_radius)
+    }
+
+    /// The corners of a rectangle or convex polygon, world frame; `None` for other shapes.
+    pub(crate) fn convex_corners(&self) -> Option<&[DVec2]> {
+        (!self.convex_corners.is_empty()).then_some(&self.convex_corners[..])
     }
 
     /// Whether the point is inside or on the obstacle.

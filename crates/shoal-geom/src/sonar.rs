@@ -302,14 +302,26 @@ impl Sonar {
         world.for_each_in_box(mins, maxs, |_, obstacle| {
             let (center, radius) = obstacle.bounding_circle();
             let rays = obstacle.rays_from(origin);
-            self.for_each_covered(origin, world_from_body, center, radius, |span| {
+            let cast = |span: Range<usize>| {
                 rays.cast_beams(
                     world_from_body,
                     &dirs[span.clone()],
                     &mut out.beam_ranges[span.clone()],
                     &mut out.beam_hit[span],
                 );
-            });
+            };
+            // A long wall's bounding circle holds the vehicle, and would have every beam cast at
+            // it; its corners say which beams can reach it at all.
+            match obstacle
+                .convex_corners()
+                .and_then(|corners| corner_interval(origin, world_from_body, corners, obstacle))
+            {
+                Some((bearing, half)) if self.within_reach(origin, center, radius) => {
+                    self.for_each_in_interval(bearing, half, cast)
+                }
+                Some(_) => {}
+                None => self.for_each_covered(origin, world_from_body, center, radius, cast),
+            }
         });
         for hull in others {
             let (center, radius) = hull.bounding_circle();
@@ -369,8 +381,7 @@ impl Sonar {
     ) {
         let to_center = center - origin;
         let dist2 = to_center.length_squared();
-        let reach = self.max_range + radius;
-        if dist2 > reach * reach * (1.0 + 1e-9) {
+        if !self.within_reach(origin, center, radius) {
             return;
         }
         let beams = self.beam_bearings.len();
@@ -385,6 +396,19 @@ impl Sonar {
         let port = c * to_center.y - s * to_center.x;
         let bearing = approx_atan2(port, forward);
         let half = approx_atan2(radius, (dist2 - radius * radius).sqrt()) + ANGLE_MARGIN;
+        self.for_each_in_interval(bearing, half, cast);
+    }
+
+    /// Whether a body bounded by the circle (`center`, `radius`) may come within range.
+    fn within_reach(&self, origin: DVec2, center: DVec2, radius: f64) -> bool {
+        let reach = self.max_range + radius;
+        center.distance_squared(origin) <= reach * reach * (1.0 + 1e-9)
+    }
+
+    /// Casts the beams whose bearing (body frame) lies within `half` of `bearing`, widened by
+    /// nothing more: the caller's interval already holds its margin.
+    fn for_each_in_interval(&self, bearing: f64, half: f64, mut cast: impl FnMut(Range<usize>)) {
+        let beams = self.beam_bearings.len();
         let inv_beam_width = beams as f64 / self.layout.opening();
         let half_opening = 0.5 * self.layout.opening();
         let last_beam = beams as f64 - 1.0;
@@ -524,6 +548,40 @@ impl Scan {
             from = end;
         }
     }
+}
+
+/// The body-frame bearing interval (middle, half-width with margin) in which a convex body with
+/// these `corners` lies as seen from `origin`, or `None` when the origin is inside or on it (every
+/// beam may meet it then). Outside a convex body, all of it lies within less than half a turn of
+/// the bearing of its centroid, so the corners' bearings relative to that one bound it.
+fn corner_interval(
+    origin: DVec2,
+    world_from_body: DVec2,
+    corners: &[DVec2],
+    obstacle: &crate::shape::Obstacle,
+) -> Option<(f64, f64)> {
+    if obstacle.contains(origin) {
+        return None;
+    }
+    let centroid = corners.iter().copied().sum::<DVec2>() / corners.len() as f64;
+    let toward = centroid - origin;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &corner in corners {
+        let v = corner - origin;
+        let relative = approx_atan2(toward.perp_dot(v), toward.dot(v));
+        lo = lo.min(relative);
+        hi = hi.max(relative);
+    }
+    // Too near half a turn (the origin on the boundary, give or take rounding): no bound.
+    if !(hi - lo < PI - 1e-3) {
+        return None;
+    }
+    let (c, s) = (world_from_body.x, world_from_body.y);
+    let forward = c * toward.x + s * toward.y;
+    let port = c * toward.y - s * toward.x;
+    let middle = approx_atan2(port, forward) + 0.5 * (lo + hi);
+    // Two approximations add up: the margin covers twice the error of each.
+    Some((middle, 0.5 * (hi - lo) + 2.0 * ANGLE_MARGIN))
 }
 
 /// More than twice the error of [`approx_atan2`] (bearing and half-width) plus rounding, rad; about

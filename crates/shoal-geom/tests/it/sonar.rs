@@ -215,6 +215,34 @@ proptest! {
         }
     }
 
+    /// Long walls and slabs around the vehicle, beside it, across its bow, with it on an edge
+    /// or inside: the corner-bounded beam intervals drop no beam that hits.
+    #[test]
+    fn walls_are_scanned_as_the_shape_casts_bit_for_bit(
+        walls in prop::collection::vec(
+            ((-40.0..40.0f64, -40.0..40.0f64), (0.5..200.0f64, 0.2..10.0f64), -3.2..3.2f64),
+            1..6,
+        ),
+        pose in pose(), opening in 10.0..360.0f64,
+    ) {
+        let obstacles: Vec<Obstacle> = walls
+            .iter()
+            .map(|&((x, y), (a, b), r)| Obstacle::rect(pose.position + DVec2::new(x, y), DVec2::new(a, b), r).unwrap())
+            .collect();
+        let world = World::new(obstacles);
+        let range = 60.0;
+        let s = Sonar::new(SonarConfig { opening: deg(opening), max_range: range, sectors: 64, beams_per_sector: 3, noise: SonarNoise::default() }).unwrap();
+        let scan = s.scan(&world, &[], &pose, &mut rng(1));
+        let world_from_body = heading_vector(pose.heading);
+        for (k, &bearing) in s.beam_bearings().iter().enumerate() {
+            let dir = world_from_body.rotate(heading_vector(bearing));
+            let best = world.obstacles().iter().filter_map(|o| o.cast_ray(pose.position, dir, range))
+                .fold(None, |b: Option<f64>, r| Some(b.map_or(r, |b| r.min(b))));
+            prop_assert_eq!(scan.beam_hit[k], best.is_some(), "beam {}", k);
+            prop_assert_eq!(scan.beam_ranges[k].to_bits(), best.unwrap_or(range).to_bits(), "beam {}", k);
+        }
+    }
+
     #[test]
     fn scan_is_deterministic_for_a_seed(
         obstacles in prop::collection::vec(crate::obstacle(50.0), 0..20),
