@@ -572,8 +572,10 @@ fn corner_interval(
         lo = lo.min(relative);
         hi = hi.max(relative);
     }
-    // Too near half a turn (the origin on the boundary, give or take rounding): no bound.
-    if !(hi - lo < PI - 1e-3) {
+    // Too near half a turn (the origin on the boundary, give or take rounding), or not a
+    // number: no bound.
+    let span = hi - lo;
+    if span.is_nan() || span >= PI - 1e-3 {
         return None;
     }
     let (c, s) = (world_from_body.x, world_from_body.y);
