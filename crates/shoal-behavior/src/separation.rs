@@ -114,11 +114,16 @@ pub fn keep_apart(
         .copied()
         .filter(|p| p.distance_squared(pose.position) <= reach * reach)
         .collect();
-    let desired_intrusion = prediction.intrusion(desired, &near, limits.clearance);
-    let obstacle_ok = |prediction: &mut Prediction<'_>, candidate: Command| {
-        (candidate.heading == desired.heading
-            || corridor_clear(pose.position, candidate.heading, limits, &near))
-            && prediction.intrusion(candidate, &near, limits.clearance) <= desired_intrusion
+    let mut desired_intrusion = None;
+    let mut obstacle_ok = |prediction: &mut Prediction<'_>, candidate: Command| {
+        if candidate.heading != desired.heading
+            && !corridor_clear(pose.position, candidate.heading, limits, &near)
+        {
+            return false;
+        }
+        let allowed = *desired_intrusion
+            .get_or_insert_with(|| prediction.intrusion(desired, &near, limits.clearance));
+        prediction.intrusion_until(candidate, &near, limits.clearance, allowed) <= allowed
     };
     // A way round chosen at the previous decision is held while it stays clear and still one
     // of the candidates: re-choosing from scratch every decision would cut back toward the
@@ -134,7 +139,7 @@ pub fn keep_apart(
     let wanted = heading_vector(desired.heading) * desired.speed;
     let low = limits.min_speed.min(limits.max_speed);
     let speed_at = |k: usize| low + (limits.max_speed - low) * k as f64 / (SPEED_STEPS - 1) as f64;
-    // (violation, cost, command), starboard first so that ties go to starboard. Violations are
+    // (violation, cost, command, direction), starboard first so that ties go to starboard. Violations are
     // predicted lazily: most of the time one of the nearest commands keeps the spacing.
     let mut candidates = Vec::with_capacity((2 * HEADING_STEPS + 1) * (SPEED_STEPS + 1));
     for step in 0..=2 * HEADING_STEPS {
@@ -142,14 +147,15 @@ pub fn keep_apart(
         let magnitude = step.div_ceil(2) as f64 * HEADING_STEP_DEG.to_radians();
         let offset = if step % 2 == 1 { -magnitude } else { magnitude };
         let heading = wrap_angle(desired.heading + offset);
+        let dir = heading_vector(heading);
         let speeds = std::iter::once(desired.speed).chain((0..SPEED_STEPS).map(speed_at));
         for candidate_speed in speeds {
             let candidate = Command {
                 speed: candidate_speed,
                 heading,
             };
-            let cost = (heading_vector(heading) * candidate_speed - wanted).length_squared();
-            candidates.push((None, cost, candidate));
+            let cost = (dir * candidate_speed - wanted).length_squared();
+            candidates.push((None, cost, candidate, dir));
         }
     }
     // Inside d_min of someone already, headings that turn away from them are tried too, however
@@ -162,20 +168,21 @@ pub fn keep_apart(
         let away = offset.y.atan2(offset.x);
         for turn in [0.0, -0.25, 0.25, -0.5, 0.5].map(|f| f * std::f64::consts::PI) {
             let heading = wrap_angle(away + turn);
+            let dir = heading_vector(heading);
             for k in 0..SPEED_STEPS {
                 let candidate = Command {
                     speed: speed_at(k),
                     heading,
                 };
-                let cost = (heading_vector(heading) * candidate.speed - wanted).length_squared();
-                candidates.push((None, cost, candidate));
+                let cost = (dir * candidate.speed - wanted).length_squared();
+                candidates.push((None, cost, candidate, dir));
             }
         }
     }
     // Inside d_min of someone already, never close on them further while anything else will
     // do; only if nothing else will, the least violation regardless.
-    let opens = |candidate: &Command| {
-        let velocity = heading_vector(candidate.heading) * candidate.speed;
+    let opens = |candidate: &Command, dir: DVec2| {
+        let velocity = dir * candidate.speed;
         neighbours.iter().all(|n| {
             let offset = n.position - pose.position;
             offset.length() >= limits.spacing || (velocity - n.velocity).dot(offset) <= 0.0
@@ -184,9 +191,9 @@ pub fn keep_apart(
     // The nearest command that keeps the spacing, if any: the same as the first of the full
     // ranking below, found without predicting every candidate.
     candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
-    for &(_, _, candidate) in &candidates {
+    for &(_, _, candidate, dir) in &candidates {
         if !prediction.violates(candidate)
-            && opens(&candidate)
+            && opens(&candidate, dir)
             && obstacle_ok(&mut prediction, candidate)
         {
             return candidate;
@@ -195,15 +202,15 @@ pub fn keep_apart(
     for entry in &mut candidates {
         entry.0 = Some(prediction.violation(entry.2));
     }
-    let violation = |entry: &(Option<f64>, f64, Command)| entry.0.unwrap_or(f64::INFINITY);
+    let violation = |entry: &(Option<f64>, f64, Command, DVec2)| entry.0.unwrap_or(f64::INFINITY);
     candidates.sort_by(|a, b| {
         violation(a)
             .total_cmp(&violation(b))
             .then(a.1.total_cmp(&b.1))
     });
     for must_open in [true, false] {
-        for &(_, _, candidate) in &candidates {
-            if (!must_open || opens(&candidate)) && obstacle_ok(&mut prediction, candidate) {
+        for &(_, _, candidate, dir) in &candidates {
+            if (!must_open || opens(&candidate, dir)) && obstacle_ok(&mut prediction, candidate) {
                 return candidate;
             }
         }
@@ -300,6 +307,8 @@ struct Prediction<'a> {
     /// The vehicle's heading as a unit vector.
     dir: DVec2,
     track: Vec<DVec2>,
+    /// Obstacle points near the track being judged (scratch).
+    candidates: Vec<DVec2>,
 }
 
 impl<'a> Prediction<'a> {
@@ -322,6 +331,7 @@ impl<'a> Prediction<'a> {
             steps,
             stand_on_steps: ((steps as f64 * STAND_ON_FRACTION).ceil() as usize).max(1),
             dir: heading_vector(pose.heading),
+            candidates: Vec::new(),
             track: Vec::with_capacity(steps),
         }
     }
@@ -410,16 +420,50 @@ impl<'a> Prediction<'a> {
     /// How deep, summed over the predicted steps, the vehicle under `command` gets inside
     /// `clearance` of the `obstacles` points, m s; 0 when it keeps the clearance throughout.
     fn intrusion(&mut self, command: Command, obstacles: &[DVec2], clearance: f64) -> f64 {
+        self.intrusion_until(command, obstacles, clearance, f64::INFINITY)
+    }
+
+    /// [`Prediction::intrusion`], stopped as soon as it exceeds `bound` (the partial sums only
+    /// grow, so whether it exceeds `bound` is answered exactly).
+    fn intrusion_until(
+        &mut self,
+        command: Command,
+        obstacles: &[DVec2],
+        clearance: f64,
+        bound: f64,
+    ) -> f64 {
         self.predict(command);
+        // Only points within the clearance of the track's box can be within the clearance of
+        // the track.
+        let (lo, hi) = self
+            .track
+            .iter()
+            .fold((self.pose.position, self.pose.position), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
+        let (lo, hi) = (lo - DVec2::splat(clearance), hi + DVec2::splat(clearance));
+        self.candidates.clear();
+        self.candidates.extend(
+            obstacles
+                .iter()
+                .filter(|p| p.cmpge(lo).all() && p.cmple(hi).all()),
+        );
         let mut total = 0.0;
+        if self.candidates.is_empty() {
+            return total;
+        }
         for position in &self.track {
-            let least = obstacles
+            let least = self
+                .candidates
                 .iter()
                 .map(|p| position.distance_squared(*p))
                 .fold(f64::INFINITY, f64::min)
                 .sqrt();
             if least < clearance {
                 total += (clearance - least) * PREDICTION_STEP_S;
+                if total > bound {
+                    return total;
+                }
             }
         }
         total
