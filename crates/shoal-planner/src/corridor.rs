@@ -68,9 +68,13 @@ pub fn corridor_ranges(
     for &p in points {
         let offset = p - pose.position;
         let dist = offset.length();
-        if dist - half_width >= max_range {
+        // The disc travels at least this far before it touches the point; a sector already
+        // shorter than that (with a hair for rounding) cannot be shortened by it.
+        let least = dist - half_width;
+        if least >= max_range {
             continue;
         }
+        let shortens = |range: f64| least <= range + 1e-9;
         if dist <= half_width {
             let mut dir = dirs(0);
             for range in out.iter_mut() {
@@ -95,8 +99,12 @@ pub fn corridor_ranges(
             if lo > hi {
                 continue;
             }
+            let span = &mut out[lo as usize..=hi as usize];
+            if !span.iter().any(|&r| shortens(r)) {
+                continue;
+            }
             let mut dir = dirs(lo as usize);
-            for range in &mut out[lo as usize..=hi as usize] {
+            for range in span {
                 if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
                     *range = range.min(d);
                 }
