@@ -401,7 +401,12 @@ impl<'a> Prediction<'a> {
             } else {
                 self.steps
             };
-            for (k, &position) in self.track.iter().enumerate().take(watched) {
+            // Before this step neither can have closed the gap to the spacing, whatever the
+            // command (a hair of slack for rounding).
+            let closing = (self.limits.max_speed.max(self.speed) + n.velocity.length()) * dt;
+            let skip = ((gap - spacing - 1e-6) / closing).floor().max(0.0) as usize;
+            let skip = skip.saturating_sub(1);
+            for (k, &position) in self.track.iter().enumerate().take(watched).skip(skip) {
                 let other = n.position + n.velocity * ((k + 1) as f64 * dt);
                 let d2 = position.distance_squared(other);
                 if d2 < spacing * spacing {
