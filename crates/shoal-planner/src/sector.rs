@@ -9,6 +9,9 @@
 //! Ties are broken by the smaller deviation from the goal heading, then by the smaller turn from
 //! the current heading, then towards port, so the choice is deterministic.
 
+use std::f64::consts::{PI, TAU};
+use std::sync::{Mutex, OnceLock, PoisonError};
+
 use shoal_geom::{SectorLayout, angle_diff, wrap_angle};
 
 use crate::{HeadingChoice, LocalPlanner, PlanFailure, PlanRequest, PlannerError};
@@ -62,14 +65,57 @@ pub struct SectorTerms {
 }
 
 /// The paper's local planner.
-#[derive(Debug, Clone)]
+///
+/// `plan` computes only what the choice needs (Goal, Dist, the scores); the full
+/// [`SectorTerms`] are built from the kept per-sector values the first time
+/// [`LocalPlanner::sector_terms`] asks after a plan, since callers read them only for plots and
+/// fallbacks. Both use the same expressions, so the terms equal what an eager plan would write.
+#[derive(Debug)]
 pub struct SectorPlanner {
     layout: SectorLayout,
     alpha: f64,
     beta: f64,
     risk_distance: f64,
     bearings: Vec<f64>,
-    terms: Vec<SectorTerms>,
+    /// Goal(psi_i), Dist(psi_i) and D_i of the latest plan, per sector.
+    goal: Vec<f64>,
+    dist: Vec<f64>,
+    ranges: Vec<f64>,
+    /// What the latest plan shared across its sectors.
+    latest: Shared,
+    /// The terms of the latest plan, built on first request.
+    terms: OnceLock<Vec<SectorTerms>>,
+    /// The buffer of the previous terms, reused so building them does not allocate.
+    spare: Mutex<Vec<SectorTerms>>,
+}
+
+/// The per-plan values every sector's terms use.
+#[derive(Debug, Clone, Copy, Default)]
+struct Shared {
+    heading: f64,
+    safety_distance: f64,
+    goal_scale: f64,
+    dist_scale: f64,
+    inv_goal_sum: f64,
+    inv_dist_sum: f64,
+}
+
+impl Clone for SectorPlanner {
+    fn clone(&self) -> Self {
+        Self {
+            layout: self.layout,
+            alpha: self.alpha,
+            beta: self.beta,
+            risk_distance: self.risk_distance,
+            bearings: self.bearings.clone(),
+            goal: self.goal.clone(),
+            dist: self.dist.clone(),
+            ranges: self.ranges.clone(),
+            latest: self.latest,
+            terms: self.terms.clone(),
+            spare: Mutex::new(Vec::new()),
+        }
+    }
 }
 
 impl SectorPlanner {
@@ -87,16 +133,20 @@ impl SectorPlanner {
                 value: config.risk_distance,
             });
         }
-        let bearings = (0..layout.count())
-            .map(|i| layout.sector_bearing(i))
-            .collect();
+        let n = layout.count();
+        let bearings = (0..n).map(|i| layout.sector_bearing(i)).collect();
         Ok(Self {
             layout,
             alpha: config.alpha,
             beta: config.beta,
             risk_distance: config.risk_distance,
             bearings,
-            terms: vec![SectorTerms::default(); layout.count()],
+            goal: vec![0.0; n],
+            dist: vec![0.0; n],
+            ranges: vec![0.0; n],
+            latest: Shared::default(),
+            terms: OnceLock::from(vec![SectorTerms::default(); n]),
+            spare: Mutex::new(Vec::with_capacity(n)),
         })
     }
 
@@ -106,13 +156,63 @@ impl SectorPlanner {
     }
 }
 
+/// Goal(psi_i) in degrees from the goal's bearing in the body frame (in (-pi, pi]) and the
+/// sector's bearing (|bearing| < pi, as the fan is at most a full turn).
+///
+/// Equals `180 - |angle_diff(goal_in_body, bearing)|` in degrees bit for bit: the difference is
+/// within one turn, so its wrapped magnitude is |d| or 2 pi - |d| (at most pi), without branches.
+#[inline]
+fn goal_term(goal_in_body: f64, bearing: f64) -> f64 {
+    let d = (goal_in_body - bearing).abs();
+    let wrapped = if d > PI { (TAU - d).min(PI) } else { d };
+    180.0 - wrapped.to_degrees()
+}
+
+/// Dist(psi_i): (Ds - D_i) / Ds below Ds, else 0. Clamping the numerator at 0 (the `+ 0.0`
+/// turns a -0 into +0) gives the 0 for D_i >= Ds without a branch on the (unpredictable) range;
+/// below Ds the numerator is positive and unchanged.
+#[inline]
+fn dist_term(range: f64, ds: f64) -> f64 {
+    ((ds - range.max(0.0)).max(0.0) + 0.0) / ds
+}
+
+/// alpha Goal_norm - beta Dist_norm, with the weights folded into the scales.
+#[inline]
+fn score_term(goal: f64, dist: f64, goal_scale: f64, dist_scale: f64) -> f64 {
+    goal * goal_scale - dist * dist_scale
+}
+
+/// 1 / sum, or 0 for a zero sum (then no sector is preferred by that term).
+#[inline]
+fn scale(weight: f64, sum: f64) -> f64 {
+    if sum > 0.0 { weight / sum } else { 0.0 }
+}
+
+impl SectorPlanner {
+    /// Whether sector `a` (with its score) beats sector `b`: higher score, then nearer the goal,
+    /// then the smaller turn. A NaN score (only from overflowing weights) neither wins nor loses,
+    /// so the first one seen stays.
+    #[inline]
+    fn prefer(&self, (a, score_a): (usize, f64), (b, score_b): (usize, f64)) -> bool {
+        if score_a != score_b {
+            return score_a > score_b;
+        }
+        let (goal_a, goal_b) = (self.goal[a], self.goal[b]);
+        if goal_a != goal_b {
+            return goal_a > goal_b;
+        }
+        self.bearings[a].abs() < self.bearings[b].abs()
+    }
+}
+
 impl LocalPlanner for SectorPlanner {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<HeadingChoice, PlanFailure> {
         let n = self.layout.count();
-        if request.sector_ranges.len() != n {
+        let ranges = request.sector_ranges;
+        if ranges.len() != n {
             return Err(PlanFailure::SectorCount {
                 expected: n,
-                got: request.sector_ranges.len(),
+                got: ranges.len(),
             });
         }
         for (field, value) in [
@@ -124,106 +224,98 @@ impl LocalPlanner for SectorPlanner {
                 return Err(PlanFailure::NonFinite { field, value });
             }
         }
+        // A non-short-circuiting check (it vectorises); the slow search only on failure.
+        if !ranges.iter().fold(true, |ok, r| ok & r.is_finite()) {
+            let value = ranges.iter().copied().find(|r| !r.is_finite());
+            return Err(PlanFailure::NonFinite {
+                field: "sector_ranges",
+                value: value.unwrap_or(f64::NAN),
+            });
+        }
         let ds = self.risk_distance;
         let goal_in_body = angle_diff(request.goal_heading, request.heading);
         let (mut goal_sum, mut dist_sum) = (0.0, 0.0);
-        for ((terms, &bearing), &range) in self
-            .terms
+        for (((goal, dist), &bearing), &range) in self
+            .goal
             .iter_mut()
+            .zip(self.dist.iter_mut())
             .zip(&self.bearings)
-            .zip(request.sector_ranges)
+            .zip(ranges)
         {
-            if !range.is_finite() {
-                return Err(PlanFailure::NonFinite {
-                    field: "sector_ranges",
-                    value: range,
-                });
-            }
-            let heading = wrap_angle(request.heading + bearing);
-            let goal = 180.0 - angle_diff(goal_in_body, bearing).abs().to_degrees();
-            let dist = if range < ds {
-                (ds - range.max(0.0)) / ds
-            } else {
-                0.0
-            };
-            goal_sum += goal;
-            dist_sum += dist;
-            *terms = SectorTerms {
-                heading,
-                range,
-                goal,
-                dist,
-                admissible: range >= request.safety_distance,
-                ..SectorTerms::default()
-            };
+            *goal = goal_term(goal_in_body, bearing);
+            *dist = dist_term(range, ds);
+            goal_sum += *goal;
+            dist_sum += *dist;
         }
-        // A zero sum gives zero normalised terms (no sector is preferred by that term).
-        let goal_scale = if goal_sum > 0.0 {
-            self.alpha / goal_sum
-        } else {
-            0.0
-        };
-        let dist_scale = if dist_sum > 0.0 {
-            self.beta / dist_sum
-        } else {
-            0.0
-        };
-        let inv_goal_sum = if goal_sum > 0.0 {
-            goal_sum.recip()
-        } else {
-            0.0
-        };
-        let inv_dist_sum = if dist_sum > 0.0 {
-            dist_sum.recip()
-        } else {
-            0.0
-        };
-        let mut best: Option<usize> = None;
-        for i in 0..n {
-            let t = &mut self.terms[i];
-            t.goal_norm = t.goal * inv_goal_sum;
-            t.dist_norm = t.dist * inv_dist_sum;
-            t.score = t.goal * goal_scale - t.dist * dist_scale;
-            if t.admissible && best.is_none_or(|b| self.prefer(i, b)) {
-                best = Some(i);
+        let (goal_scale, dist_scale) = (scale(self.alpha, goal_sum), scale(self.beta, dist_sum));
+        // One scan port to starboard; a sector replaces the best only on a strict win, so an
+        // exact tie keeps the port-most. The cheap score test filters before the full one.
+        let mut best: Option<(usize, f64)> = None;
+        let mut best_score = f64::NEG_INFINITY;
+        for (i, ((&goal, &dist), &range)) in
+            self.goal.iter().zip(&self.dist).zip(ranges).enumerate()
+        {
+            let score = score_term(goal, dist, goal_scale, dist_scale);
+            let admissible = range >= request.safety_distance;
+            // Admissibility is unpredictable, so it is a select first: -inf never beats a best.
+            let candidate = if admissible { score } else { f64::NEG_INFINITY };
+            if (candidate >= best_score || best.is_none())
+                && admissible
+                && best.is_none_or(|b| self.prefer((i, score), b))
+            {
+                best = Some((i, score));
+                best_score = score;
             }
+        }
+        self.ranges.copy_from_slice(ranges);
+        self.latest = Shared {
+            heading: request.heading,
+            safety_distance: request.safety_distance,
+            goal_scale,
+            dist_scale,
+            inv_goal_sum: scale(1.0, goal_sum),
+            inv_dist_sum: scale(1.0, dist_sum),
+        };
+        if let Some(old) = self.terms.take() {
+            *self.spare.get_mut().unwrap_or_else(PoisonError::into_inner) = old;
         }
         match best {
-            Some(i) => {
-                let t = &self.terms[i];
-                Ok(HeadingChoice {
-                    heading: t.heading,
-                    sector: Some(i),
-                    score: t.score,
-                })
-            }
+            Some((i, score)) => Ok(HeadingChoice {
+                heading: wrap_angle(request.heading + self.bearings[i]),
+                sector: Some(i),
+                score,
+            }),
             None => Err(PlanFailure::NoAdmissibleHeading {
                 safety_distance: request.safety_distance,
-                best_range: request
-                    .sector_ranges
-                    .iter()
-                    .copied()
-                    .fold(f64::NEG_INFINITY, f64::max),
+                best_range: ranges.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             }),
         }
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {
-        &self.terms
-    }
-}
-
-impl SectorPlanner {
-    /// Whether sector `a` beats sector `b`: higher score, then nearer the goal, then the smaller
-    /// turn; `a > b` is to starboard, so an exact tie keeps the port-most.
-    fn prefer(&self, a: usize, b: usize) -> bool {
-        let (ta, tb) = (&self.terms[a], &self.terms[b]);
-        if ta.score != tb.score {
-            return ta.score > tb.score;
-        }
-        if ta.goal != tb.goal {
-            return ta.goal > tb.goal;
-        }
-        self.bearings[a].abs() < self.bearings[b].abs()
+        self.terms.get_or_init(|| {
+            let mut terms =
+                std::mem::take(&mut *self.spare.lock().unwrap_or_else(PoisonError::into_inner));
+            let s = self.latest;
+            terms.clear();
+            terms.extend(
+                self.goal
+                    .iter()
+                    .zip(&self.dist)
+                    .zip(&self.ranges)
+                    .zip(&self.bearings)
+                    .map(|(((&goal, &dist), &range), &bearing)| SectorTerms {
+                        heading: wrap_angle(s.heading + bearing),
+                        range,
+                        goal,
+                        dist,
+                        goal_norm: goal * s.inv_goal_sum,
+                        dist_norm: dist * s.inv_dist_sum,
+                        score: score_term(goal, dist, s.goal_scale, s.dist_scale),
+                        admissible: range >= s.safety_distance,
+                    }),
+            );
+            terms
+        })
     }
 }

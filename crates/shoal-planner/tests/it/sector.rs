@@ -1,7 +1,8 @@
 use proptest::prelude::*;
-use shoal_geom::{angle_diff, deg, wrap_angle};
+use shoal_geom::{SectorLayout, angle_diff, deg, wrap_angle};
 use shoal_planner::{
     LocalPlanner, PlanFailure, PlanRequest, PlannerError, SectorPlanner, SectorPlannerConfig,
+    SectorTerms,
 };
 
 fn planner(sectors: usize, alpha: f64, beta: f64, ds: f64) -> SectorPlanner {
@@ -290,4 +291,167 @@ proptest! {
         }
         prop_assert!(p.sector_terms()[0].goal.abs() < 1e-9);
     }
+}
+
+/// The §3.2 evaluation written plainly, every term eagerly, for comparison bit for bit.
+fn reference(
+    s: &Scene,
+) -> (
+    Vec<SectorTerms>,
+    Result<shoal_planner::HeadingChoice, PlanFailure>,
+) {
+    let layout = SectorLayout::new(SectorPlannerConfig::default().opening, s.sectors).unwrap();
+    let goal_in_body = angle_diff(s.goal, s.heading);
+    let mut terms: Vec<SectorTerms> = (0..s.sectors)
+        .map(|i| {
+            let bearing = layout.sector_bearing(i);
+            let range = s.ranges[i];
+            SectorTerms {
+                heading: wrap_angle(s.heading + bearing),
+                range,
+                goal: 180.0 - angle_diff(goal_in_body, bearing).abs().to_degrees(),
+                dist: if range < s.ds {
+                    (s.ds - range.max(0.0)) / s.ds
+                } else {
+                    0.0
+                },
+                admissible: range >= s.safety,
+                ..SectorTerms::default()
+            }
+        })
+        .collect();
+    let goal_sum: f64 = terms.iter().fold(0.0, |a, t| a + t.goal);
+    let dist_sum: f64 = terms.iter().fold(0.0, |a, t| a + t.dist);
+    let per = |w: f64, sum: f64| if sum > 0.0 { w / sum } else { 0.0 };
+    let mut best: Option<usize> = None;
+    for i in 0..terms.len() {
+        let t = &mut terms[i];
+        t.goal_norm = t.goal * per(1.0, goal_sum);
+        t.dist_norm = t.dist * per(1.0, dist_sum);
+        t.score = t.goal * per(s.alpha, goal_sum) - t.dist * per(s.beta, dist_sum);
+        let prefer = |b: usize| {
+            let (ta, tb) = (&terms[i], &terms[b]);
+            if ta.score != tb.score {
+                return ta.score > tb.score;
+            }
+            if ta.goal != tb.goal {
+                return ta.goal > tb.goal;
+            }
+            layout.sector_bearing(i).abs() < layout.sector_bearing(b).abs()
+        };
+        if terms[i].admissible && best.is_none_or(prefer) {
+            best = Some(i);
+        }
+    }
+    let choice = match best {
+        Some(i) => Ok(shoal_planner::HeadingChoice {
+            heading: terms[i].heading,
+            sector: Some(i),
+            score: terms[i].score,
+        }),
+        None => Err(PlanFailure::NoAdmissibleHeading {
+            safety_distance: s.safety,
+            best_range: s.ranges.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }),
+    };
+    (terms, choice)
+}
+
+fn same_bits(a: &SectorTerms, b: &SectorTerms) -> bool {
+    let f = |t: &SectorTerms| {
+        [
+            t.heading,
+            t.range,
+            t.goal,
+            t.dist,
+            t.goal_norm,
+            t.dist_norm,
+            t.score,
+        ]
+        .map(f64::to_bits)
+    };
+    f(a) == f(b) && a.admissible == b.admissible
+}
+
+/// Scenes with ties (equal ranges, goal dead ahead), negative ranges and weights large enough
+/// to overflow the scores.
+fn edge_scene() -> impl Strategy<Value = Scene> {
+    (
+        scene(),
+        prop_oneof![Just(1.0), Just(0.0), Just(1e300), Just(f64::MAX)],
+        prop_oneof![Just(1.0), Just(0.0), Just(1e300), Just(f64::MAX)],
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(|(s, alpha, beta, ahead, negative)| Scene {
+            alpha: if alpha == 1.0 { s.alpha } else { alpha },
+            beta: if beta == 1.0 { s.beta } else { beta },
+            goal: if ahead { s.heading } else { s.goal },
+            ranges: s
+                .ranges
+                .iter()
+                .map(|&d| {
+                    if negative {
+                        (d - 30.0).round()
+                    } else {
+                        d.round()
+                    }
+                })
+                .collect(),
+            ..s
+        })
+}
+
+proptest! {
+    /// The planner's choice and terms equal the plain eager evaluation bit for bit.
+    #[test]
+    fn equals_the_plain_evaluation_bit_for_bit(s in prop_oneof![scene(), edge_scene()]) {
+        let (p, r) = plan(&s);
+        let (terms, choice) = reference(&s);
+        match (r, choice) {
+            (Ok(a), Ok(b)) => {
+                prop_assert_eq!(a.sector, b.sector);
+                prop_assert_eq!(a.heading.to_bits(), b.heading.to_bits());
+                prop_assert_eq!(a.score.to_bits(), b.score.to_bits());
+            }
+            (a, b) => prop_assert_eq!(a, b),
+        }
+        prop_assert_eq!(p.sector_terms().len(), terms.len());
+        for (a, b) in p.sector_terms().iter().zip(&terms) {
+            prop_assert!(same_bits(a, b), "{a:?} != {b:?}");
+        }
+    }
+}
+
+#[test]
+fn terms_follow_the_latest_plan_and_survive_a_clone_and_a_bad_request() {
+    let mut p = planner(4, 1.0, 1.0, 20.0);
+    assert_eq!(p.sector_terms(), &[SectorTerms::default(); 4]);
+    let request = |ranges: &'static [f64]| PlanRequest {
+        heading: 0.5,
+        goal_heading: -1.0,
+        sector_ranges: ranges,
+        safety_distance: 5.0,
+    };
+    p.plan(&request(&[60.0, 3.0, 15.0, 60.0])).unwrap();
+    let first = p.sector_terms().to_vec();
+    assert_eq!(first[1].range, 3.0);
+    assert!(!first[1].admissible);
+    // A second plan before anyone reads the terms, then a clone: both see the second.
+    p.plan(&request(&[10.0, 60.0, 60.0, 2.0])).unwrap();
+    let q = p.clone();
+    for t in [p.sector_terms(), q.sector_terms()] {
+        assert_eq!(
+            t.iter().map(|t| t.range).collect::<Vec<_>>(),
+            [10.0, 60.0, 60.0, 2.0]
+        );
+        assert_ne!(t, first.as_slice());
+    }
+    // A refused request leaves the latest terms as they were.
+    let before = p.sector_terms().to_vec();
+    let r = p.plan(&request(&[10.0, f64::INFINITY, 60.0, 2.0]));
+    assert!(
+        matches!(r, Err(PlanFailure::NonFinite { field: "sector_ranges", value }) if value == f64::INFINITY)
+    );
+    assert_eq!(p.sector_terms(), before.as_slice());
 }
