@@ -15,7 +15,10 @@ pub mod world;
 
 pub use body::VehicleHull;
 pub use hull::{Hull, Tangents, passes_between, range_along};
-pub use math::{DVec2, Pose, angle_diff, deg, heading_of, heading_vector, wrap_angle};
+pub use math::{
+    APPROX_ATAN2_ERROR, DVec2, Pose, angle_diff, approx_atan2, deg, heading_of, heading_vector,
+    wrap_angle,
+};
 pub use perception::{
     HullMemory, PerceptionConfig, PerceptionError, Sighting, cluster_hulls, cluster_hulls_excluding,
 };

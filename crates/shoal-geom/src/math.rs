@@ -4,7 +4,7 @@
 //! Angles are radians measured from +x (east) counter-clockwise. Headings are kept wrapped to
 //! (-pi, pi].
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 pub use glam::DVec2;
 
@@ -85,6 +85,33 @@ impl Pose {
     pub fn body_from_world(&self, point_in_world: DVec2) -> DVec2 {
         DVec2::from_angle(-self.heading).rotate(point_in_world - self.position)
     }
+}
+
+/// The most [`approx_atan2`] is off by, rad.
+pub const APPROX_ATAN2_ERROR: f64 = 2e-5;
+
+/// `atan2(y, x)` to within [`APPROX_ATAN2_ERROR`] (Abramowitz and Stegun 4.4.47, error 1e-5 on
+/// [0, 1]), without a libm call and with a short dependency chain: for culling intervals (which
+/// beams, which sectors), widened by more than the error, where an exact angle is not needed.
+#[inline]
+pub fn approx_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    if den == 0.0 {
+        return 0.0;
+    }
+    let z = num / den;
+    let z2 = z * z;
+    let poly = 0.999_866_0
+        + z2 * (-0.330_299_5 + z2 * (0.180_141_0 + z2 * (-0.085_133_0 + z2 * 0.020_835_1)));
+    let mut a = z * poly;
+    if ay > ax {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    if y < 0.0 { -a } else { a }
 }
 
 #[cfg(test)]

@@ -11,14 +11,14 @@
 //! obstacle's bounding circle gives the angular interval of beams it can hit, and each beam is cast
 //! only against the obstacles whose interval covers it.
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{PI, TAU};
 use std::ops::Range;
 
 use rand::{Rng, RngExt};
 use rand_distr::{Distribution, Normal};
 
 use crate::body::VehicleHull;
-use crate::math::{DVec2, Pose, heading_vector, wrap_angle};
+use crate::math::{DVec2, Pose, approx_atan2, heading_vector, wrap_angle};
 use crate::world::World;
 
 /// Why a sonar or sector configuration was refused.
@@ -589,30 +589,6 @@ fn corner_interval(
 /// More than twice the error of [`approx_atan2`] (bearing and half-width) plus rounding, rad; about
 /// 1% of a beam's width at the default 192 beams over 130 deg.
 const ANGLE_MARGIN: f64 = 1e-4;
-
-/// `atan2(y, x)` to within 2e-5 rad (Abramowitz and Stegun 4.4.47, error 1e-5 on [0, 1]), without
-/// a libm call and with a short dependency chain: the scan only needs beam intervals, and widens
-/// them by [`ANGLE_MARGIN`].
-#[inline]
-pub(crate) fn approx_atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
-    if den == 0.0 {
-        return 0.0;
-    }
-    let z = num / den;
-    let z2 = z * z;
-    let poly = 0.999_866_0
-        + z2 * (-0.330_299_5 + z2 * (0.180_141_0 + z2 * (-0.085_133_0 + z2 * 0.020_835_1)));
-    let mut a = z * poly;
-    if ay > ax {
-        a = FRAC_PI_2 - a;
-    }
-    if x < 0.0 {
-        a = PI - a;
-    }
-    if y < 0.0 { -a } else { a }
-}
 
 /// `ceil(x)` as a beam index in `[0, last]`, or -1 (empty) below; no libm call.
 #[inline]

@@ -6,7 +6,11 @@
 //! that is admissible also keeps that lateral clearance (see docs/algorithm.md, "Corridor
 //! ranges").
 
-use shoal_geom::{DVec2, Pose, SectorLayout, angle_diff, heading_of, heading_vector};
+use shoal_geom::{APPROX_ATAN2_ERROR, DVec2, Pose, SectorLayout, approx_atan2, heading_vector};
+
+/// Widening of a point's sector interval, rad: more than the error of the two approximate angles
+/// it adds up, twice over.
+const CULL_MARGIN: f64 = 4.0 * APPROX_ATAN2_ERROR + 1e-9;
 
 /// How far a disc of radius `half_width` centred at `origin` travels along the unit `dir` before
 /// it touches `point`; `None` if it never does (the point is behind or beside the corridor).
@@ -64,7 +68,12 @@ pub fn corridor_ranges(
     // Sector i + 1's heading is sector i's turned by -width: step the unit vector by one complex
     // multiplication instead of a sin/cos per sector.
     let step = heading_vector(-width);
-    let dirs = |i: usize| heading_vector(pose.heading + layout.sector_bearing(i));
+    // A span's first direction, worked out once per sector and call.
+    let mut starts: Vec<Option<DVec2>> = vec![None; n];
+    let mut dirs = |i: usize| {
+        *starts[i].get_or_insert_with(|| heading_vector(pose.heading + layout.sector_bearing(i)))
+    };
+    let heading_dir = heading_vector(pose.heading);
     for &p in points {
         let offset = p - pose.position;
         let dist = offset.length();
@@ -85,8 +94,11 @@ pub fn corridor_ranges(
             }
             continue;
         }
-        let bearing = angle_diff(heading_of(offset), pose.heading);
-        let spread = (half_width / dist).asin() + 1e-12;
+        // Which sectors the point can touch: a culling interval, so approximate angles widened
+        // past their error do (a sector too many only finds no contact).
+        let bearing = approx_atan2(heading_dir.perp_dot(offset), heading_dir.dot(offset));
+        let spread =
+            approx_atan2(half_width, (dist * dist - half_width * half_width).sqrt()) + CULL_MARGIN;
         // The interval may straddle the seam at +-pi: try it at each of its three images.
         for shift in [-std::f64::consts::TAU, 0.0, std::f64::consts::TAU] {
             // Sector i's heading is h - w (i + 1/2).
