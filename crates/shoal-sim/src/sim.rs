@@ -178,6 +178,9 @@ struct Agent {
     decision: Decision,
     decide_ns: u64,
     trapped_since_s: Option<f64>,
+    /// The obstacles near the vehicle for the ground-truth checks, in broad-phase order, and the
+    /// centre they were gathered around (see [`NearCache`]).
+    near: NearCache,
 }
 
 /// One run of a scenario with the given pilots.
@@ -254,6 +257,7 @@ impl<'s> Simulation<'s> {
                 },
                 decide_ns: 0,
                 trapped_since_s: None,
+                near: NearCache::default(),
             });
         }
         let hull = scenario.model.hull();
@@ -422,10 +426,15 @@ impl<'s> Simulation<'s> {
         self.samples.clear();
         self.hulls.clear();
         self.nearest.clear();
-        for (spec, agent) in self.scenario.vehicles.iter().zip(&self.agents) {
-            let state = agent.vehicle.state();
+        for (spec, agent) in self.scenario.vehicles.iter().zip(&mut self.agents) {
+            let state = *agent.vehicle.state();
             let hull = VehicleHull::at(&state.pose, self.hull_length, self.hull_radius);
-            let nearest = nearest_each(&self.scenario.world, &probe_points(&hull), reach);
+            let nearest = agent.near.nearest_each(
+                &self.scenario.world,
+                &probe_points(&hull),
+                reach,
+                self.hull_length,
+            );
             let clearance = nearest
                 .iter()
                 .flatten()
@@ -533,29 +542,59 @@ fn probe_points(hull: &VehicleHull) -> [DVec2; 3] {
     [hull.stern, (hull.stern + hull.bow) * 0.5, hull.bow]
 }
 
-/// For each point, the nearest obstacle within `max_distance`, `(id, distance)`: the answer of
-/// [`World::nearest`] for each, ties included (the broad phase visits candidates in the same
-/// order whatever the query box), from one broad-phase query around all the points.
-fn nearest_each(
-    world: &World,
-    points: &[DVec2; 3],
-    max_distance: f64,
-) -> [Option<(usize, f64)>; 3] {
-    let lo = points[0].min(points[1]).min(points[2]);
-    let hi = points[0].max(points[1]).max(points[2]);
-    // A square holding each point's own query square (half-side `max_distance`), with a hair
-    // to spare for rounding: extra candidates are farther than `max_distance` and filtered out.
-    let half = max_distance + 0.5 * (hi - lo).max_element() + 1e-6;
-    let mut best = [None; 3];
-    world.for_each_near((lo + hi) * 0.5, half, |id, obstacle| {
-        for (p, b) in points.iter().zip(&mut best) {
-            let d = obstacle.distance_to_point(*p);
-            if d <= max_distance && b.is_none_or(|(_, bd): (usize, f64)| d < bd) {
-                *b = Some((id, d));
+/// The obstacles within a margin of a vehicle's ground-truth query box, gathered once and reused
+/// while the vehicle stays within the margin of where they were gathered: one broad-phase query
+/// every few seconds instead of one per dynamics step.
+#[derive(Debug, Clone, Default)]
+struct NearCache {
+    ids: Vec<usize>,
+    center: Option<DVec2>,
+}
+
+/// How far a vehicle moves (along either axis) before its near obstacles are gathered again, m.
+const NEAR_MARGIN: f64 = 20.0;
+
+impl NearCache {
+    /// For each point, the nearest obstacle within `max_distance`, `(id, distance)`: the answer
+    /// of [`World::nearest`] for each, ties included. The points lie within `hull_length` of
+    /// each other. The broad phase visits candidates in the same order whatever the query box,
+    /// so the cached ones, taken from a larger box, come in the order the smaller box's query
+    /// would give them.
+    fn nearest_each(
+        &mut self,
+        world: &World,
+        points: &[DVec2; 3],
+        max_distance: f64,
+        hull_length: f64,
+    ) -> [Option<(usize, f64)>; 3] {
+        let lo = points[0].min(points[1]).min(points[2]);
+        let hi = points[0].max(points[1]).max(points[2]);
+        let center = (lo + hi) * 0.5;
+        let stale = self.center.is_none_or(|c| {
+            let moved = (center - c).abs();
+            !(moved.x <= NEAR_MARGIN && moved.y <= NEAR_MARGIN)
+        });
+        if stale {
+            // A square holding every point's own query square (half-side `max_distance`), for
+            // any heading, with the margin and a hair to spare for rounding: extra candidates
+            // are farther than `max_distance` and filtered out.
+            let half = max_distance + 0.5 * hull_length + NEAR_MARGIN + 1e-6;
+            self.ids.clear();
+            world.for_each_near(center, half, |id, _| self.ids.push(id));
+            self.center = Some(center);
+        }
+        let mut best = [None; 3];
+        for &id in &self.ids {
+            let obstacle = &world.obstacles()[id];
+            for (p, b) in points.iter().zip(&mut best) {
+                let d = obstacle.distance_to_point(*p);
+                if d <= max_distance && b.is_none_or(|(_, bd): (usize, f64)| d < bd) {
+                    *b = Some((id, d));
+                }
             }
         }
-    });
-    best
+        best
+    }
 }
 
 /// Minimum distance between segments ab and cd.
