@@ -14,7 +14,7 @@ use crate::leader::most_open;
 use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
-use crate::separation::{Neighbour, keep_apart, track_clear};
+use crate::separation::{Neighbour, TurnCheck, keep_apart, track_clear};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -180,18 +180,12 @@ impl FollowerPilot {
     /// turn does not (the planner's own heading if none does).
     fn turnable(&self, pose: &Pose, speed: f64, decision: f64) -> f64 {
         let limits = self.params.separation_limits(self.params.min_speed);
-        let points = self.view.points();
-        let clear = |heading: f64| {
-            track_clear(
-                pose,
-                speed,
-                Command {
-                    speed: speed.max(self.params.avoid_min_speed),
-                    heading,
-                },
-                points,
-                &limits,
-            )
+        let mut check = TurnCheck::new(pose, speed, self.view.points(), &limits);
+        let mut clear = |heading: f64| {
+            check.clear(Command {
+                speed: speed.max(self.params.avoid_min_speed),
+                heading,
+            })
         };
         if clear(decision) {
             return decision;

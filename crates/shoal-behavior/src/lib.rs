@@ -22,7 +22,9 @@ pub use config::{BehaviorError, BehaviorParams};
 pub use follower::{FollowerPilot, FollowerSetup};
 pub use leader::{LeaderPilot, LeaderSetup, most_open};
 pub use message::{LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate};
-pub use separation::{Neighbour, SeparationLimits, keep_apart, predicted_violation, track_clear};
+pub use separation::{
+    Neighbour, SeparationLimits, TurnCheck, keep_apart, predicted_violation, track_clear,
+};
 pub use view::{ObstacleView, VEHICLE_MASK_RADIUS};
 
 use shoal_formation::FormationKind;

@@ -234,7 +234,7 @@ pub fn predicted_violation(
 /// Whether the vehicle at `pose` moving at `speed` keeps `limits.clearance` from every
 /// `obstacles` point over the first `limits.clear_ahead` metres of its predicted track under
 /// `command`: the corridor test of a heading, made with the turn the vehicle needs to come round
-/// to it.
+/// to it. For several commands from one pose, [`TurnCheck`] gathers the points once.
 pub fn track_clear(
     pose: &Pose,
     speed: f64,
@@ -242,33 +242,55 @@ pub fn track_clear(
     obstacles: &[DVec2],
     limits: &SeparationLimits,
 ) -> bool {
-    // Only points within reach of the first `clear_ahead` metres can be touched.
-    let reach = limits.clear_ahead + limits.clearance;
-    let near: Vec<DVec2> = obstacles
-        .iter()
-        .copied()
-        .filter(|p| p.distance_squared(pose.position) <= reach * reach)
-        .collect();
-    if near.is_empty() {
-        return true;
-    }
-    let obstacles = &near;
-    let mut prediction = Prediction::new(pose, speed, &[], limits);
-    prediction.predict(command);
-    let w2 = limits.clearance * limits.clearance;
-    let mut travelled = 0.0;
-    let mut previous = pose.position;
-    for position in &prediction.track {
-        travelled += position.distance(previous);
-        previous = *position;
-        if obstacles.iter().any(|p| p.distance_squared(*position) < w2) {
-            return false;
+    TurnCheck::new(pose, speed, obstacles, limits).clear(command)
+}
+
+/// [`track_clear`] for many commands from one pose: the obstacle points within reach are
+/// gathered, and the prediction's buffer allocated, once.
+pub struct TurnCheck {
+    prediction: Prediction<'static>,
+    near: Vec<DVec2>,
+}
+
+impl TurnCheck {
+    /// Gathers the `obstacles` points that the first `limits.clear_ahead` metres of any track
+    /// from `pose` could touch.
+    pub fn new(pose: &Pose, speed: f64, obstacles: &[DVec2], limits: &SeparationLimits) -> Self {
+        let reach = limits.clear_ahead + limits.clearance;
+        let near = obstacles
+            .iter()
+            .copied()
+            .filter(|p| p.distance_squared(pose.position) <= reach * reach)
+            .collect();
+        Self {
+            prediction: Prediction::new(pose, speed, &[], limits),
+            near,
         }
-        if travelled >= limits.clear_ahead {
-            break;
-        }
     }
-    true
+
+    /// Whether the track under `command` keeps the clearance (see [`track_clear`]).
+    pub fn clear(&mut self, command: Command) -> bool {
+        if self.near.is_empty() {
+            return true;
+        }
+        let limits = self.prediction.limits;
+        self.prediction
+            .predict_for(command, limits.clear_ahead + 1.0);
+        let w2 = limits.clearance * limits.clearance;
+        let mut travelled = 0.0;
+        let mut previous = self.prediction.pose.position;
+        for position in &self.prediction.track {
+            travelled += position.distance(previous);
+            previous = *position;
+            if self.near.iter().any(|p| p.distance_squared(*position) < w2) {
+                return false;
+            }
+            if travelled >= limits.clear_ahead {
+                break;
+            }
+        }
+        true
+    }
 }
 
 /// Whether a disc of radius `limits.clearance` moves `limits.clear_ahead` along `heading` from
@@ -340,12 +362,20 @@ impl<'a> Prediction<'a> {
     /// turns at no more than speed / turning radius and changes speed at no more than the
     /// speed rate.
     fn predict(&mut self, command: Command) {
+        self.predict_for(command, f64::INFINITY);
+    }
+
+    /// [`Prediction::predict`], stopped at the first step that reaches `distance` of travel
+    /// (the steps up to there are the same). Callers measuring travel their own way ask for a
+    /// little more than they need.
+    fn predict_for(&mut self, command: Command, distance: f64) {
         let dt = PREDICTION_STEP_S;
         let max_accel = self.limits.speed_rate * dt;
         let mut position = self.pose.position;
         let mut heading = wrap_angle(self.pose.heading);
         let mut dir = heading_vector(heading);
         let mut speed = self.speed;
+        let mut travelled = 0.0;
         self.track.clear();
         for _ in 0..self.steps {
             // `max` also turns a NaN from a non-finite command into "no turn".
@@ -356,8 +386,15 @@ impl<'a> Prediction<'a> {
                 dir = heading_vector(heading);
             }
             speed += (command.speed - speed).clamp(-max_accel, max_accel);
-            position += dir * (speed * dt);
+            let step = dir * (speed * dt);
+            position += step;
             self.track.push(position);
+            if distance.is_finite() {
+                travelled += step.length();
+                if travelled >= distance {
+                    break;
+                }
+            }
         }
     }
 
