@@ -47,7 +47,8 @@ impl Neighbour {
 /// helm, and how far ahead it looks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeparationLimits {
-    /// d_min: the minimum distance to any other vehicle, m.
+    /// The distance to keep from any other vehicle, m (d_min plus the clearance margin, see
+    /// [`crate::BehaviorParams::separation_limits`]).
     pub spacing: f64,
     /// The slowest speed the filter may command, m/s.
     pub min_speed: f64,
@@ -67,9 +68,11 @@ pub struct SeparationLimits {
     pub clear_ahead: f64,
 }
 
-/// Heading offsets tried from the desired heading, starboard first (the rules of the road: in a
-/// symmetric meeting both vehicles turn the same way, so they pass instead of mirroring).
+/// Heading offsets tried from the desired heading, in steps of this many degrees, starboard
+/// first (the rules of the road: in a head-on meeting both vehicles turn the same way, so they
+/// pass instead of mirroring).
 const HEADING_STEP_DEG: f64 = 10.0;
+/// Steps tried to either side: up to 90 degrees.
 const HEADING_STEPS: usize = 9;
 /// The share of the horizon over which a vehicle that has the right of way watches a
 /// neighbour: it stands on, and acts only when the give-way vehicle has not.
