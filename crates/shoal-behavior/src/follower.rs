@@ -250,6 +250,9 @@ impl Pilot for FollowerPilot {
         self.others.push(leader.position);
         self.roster.positions(now, self.setup.id, &mut self.others);
         self.neighbours.clear();
+        // The leader keeps its course, but the rules of the road are applied to it as to anyone:
+        // a follower that has it on the port side stands on, watching the near term (see
+        // docs/algorithm.md, "Keeping apart").
         self.neighbours
             .push(Neighbour::moving(&leader, leader_speed));
         self.roster

@@ -18,8 +18,8 @@ pub struct Neighbour {
     pub position: DVec2,
     /// Its velocity, m/s (reported speed along reported heading).
     pub velocity: DVec2,
-    /// Whether it keeps its course whatever happens (the proposed method's leader), so that
-    /// giving way to it is always this vehicle's duty.
+    /// Whether it keeps its course whatever happens, so that giving way to it is always this
+    /// vehicle's duty (otherwise the rules of the road decide).
     pub keeps_course: bool,
 }
 
@@ -34,7 +34,7 @@ impl Neighbour {
         }
     }
 
-    /// A neighbour that keeps its course (the leader): this vehicle always gives way to it.
+    /// A neighbour that keeps its course: this vehicle always gives way to it.
     pub fn keeping_course(pose: &Pose, speed: f64) -> Self {
         Self {
             keeps_course: true,
@@ -142,8 +142,9 @@ pub fn keep_apart(
     let wanted = heading_vector(desired.heading) * desired.speed;
     let low = limits.min_speed.min(limits.max_speed);
     let speed_at = |k: usize| low + (limits.max_speed - low) * k as f64 / (SPEED_STEPS - 1) as f64;
-    // (violation, cost, command, direction), starboard first so that ties go to starboard. Violations are
-    // predicted lazily: most of the time one of the nearest commands keeps the spacing.
+    // (violation, cost, command, direction), starboard first so that ties go to starboard.
+    // Violations are predicted lazily: most of the time one of the nearest commands keeps the
+    // spacing.
     let mut candidates = Vec::with_capacity((2 * HEADING_STEPS + 1) * (SPEED_STEPS + 1));
     for step in 0..=2 * HEADING_STEPS {
         // 0, -10, +10, -20, +20, … degrees.
