@@ -14,7 +14,7 @@ use crate::leader::most_open;
 use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
-use crate::separation::{Neighbour, TurnCheck, keep_apart, track_clear};
+use crate::separation::{Neighbour, TurnCheck, keep_apart};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -178,11 +178,9 @@ impl FollowerPilot {
     /// The planner's `decision` heading, unless the turn the vehicle needs to come round to it
     /// would take it inside the clearance corridor; then the best-scoring admissible sector whose
     /// turn does not (the planner's own heading if none does).
-    fn turnable(&self, pose: &Pose, speed: f64, decision: f64) -> f64 {
-        let limits = self.params.separation_limits(self.params.min_speed);
-        let mut check = TurnCheck::new(pose, speed, self.view.points(), &limits);
+    fn turnable(&self, turns: &mut TurnCheck, speed: f64, decision: f64) -> f64 {
         let mut clear = |heading: f64| {
-            check.clear(Command {
+            turns.clear(Command {
                 speed: speed.max(self.params.avoid_min_speed),
                 heading,
             })
@@ -246,9 +244,6 @@ impl Pilot for FollowerPilot {
         let to_target = target - pose.position;
         let rho = to_target.length();
 
-        self.others.clear();
-        self.others.push(leader.position);
-        self.roster.positions(now, self.setup.id, &mut self.others);
         self.neighbours.clear();
         // The leader keeps its course, but the rules of the road are applied to it as to anyone:
         // a follower that has it on the port side stands on, watching the near term (see
@@ -257,6 +252,9 @@ impl Pilot for FollowerPilot {
             .push(Neighbour::moving(&leader, leader_speed));
         self.roster
             .neighbours(now, self.setup.id, &mut self.neighbours);
+        self.others.clear();
+        self.others
+            .extend(self.neighbours.iter().map(|n| n.position));
         let max_range = observation.scan.max_range.max(1.0);
         let half_width = self.params.corridor_half_width();
         self.view.update(
@@ -266,6 +264,9 @@ impl Pilot for FollowerPilot {
             max_range + half_width,
         );
 
+        // Turn checks from this pose, gathered once when first needed (rule c, avoidance).
+        let turn_limits = self.params.separation_limits(self.params.min_speed);
+        let mut turns: Option<TurnCheck> = None;
         let kind = Some(formation.kind());
         if broadcast.arrived && rho <= self.params.arrival_radius {
             self.arrived = true;
@@ -321,51 +322,49 @@ impl Pilot for FollowerPilot {
 
         let mut status = PilotStatus::Underway;
         let mut avoid_toward = None;
-        let (mut command, behavior) =
-            if formation.kind() == FormationKind::Inline && self.established {
-                match self.follow(&pose, &leader, slot.distance, leader_speed) {
-                    Some(command) => (command, BehaviorKind::Follow),
-                    None => (toward_slot, BehaviorKind::MoveToGoal),
-                }
-            } else if self.reforming && range(&self.view, heading_of(to_target)) >= rho {
-                (toward_slot, BehaviorKind::Reform)
-            } else if ahead || !aligned {
-                // The vehicle comes round to the target heading on a turning circle: the arc it
-                // sails until then must be clear as well.
-                let limits = self.params.separation_limits(self.params.min_speed);
-                if blocked(range(&self.view, target_heading))
-                    || !track_clear(
-                        &pose,
-                        observation.speed,
-                        toward_slot,
-                        self.view.points(),
-                        &limits,
-                    )
-                {
-                    avoid_toward = Some(target_heading);
-                    (toward_slot, BehaviorKind::AvoidObstacle)
-                } else {
-                    (toward_slot, BehaviorKind::MoveToGoal)
-                }
-            } else if blocked(range(&self.view, pose.heading)) {
-                avoid_toward = Some(pose.heading);
-                (
-                    Command {
-                        speed: track_speed,
-                        heading: pose.heading,
-                    },
-                    BehaviorKind::AvoidObstacle,
-                )
+        let (mut command, behavior) = if formation.kind() == FormationKind::Inline
+            && self.established
+        {
+            match self.follow(&pose, &leader, slot.distance, leader_speed) {
+                Some(command) => (command, BehaviorKind::Follow),
+                None => (toward_slot, BehaviorKind::MoveToGoal),
+            }
+        } else if self.reforming && range(&self.view, heading_of(to_target)) >= rho {
+            (toward_slot, BehaviorKind::Reform)
+        } else if ahead || !aligned {
+            // The vehicle comes round to the target heading on a turning circle: the arc it
+            // sails until then must be clear as well.
+            if blocked(range(&self.view, target_heading))
+                || !turns
+                    .get_or_insert_with(|| {
+                        TurnCheck::new(&pose, observation.speed, self.view.points(), &turn_limits)
+                    })
+                    .clear(toward_slot)
+            {
+                avoid_toward = Some(target_heading);
+                (toward_slot, BehaviorKind::AvoidObstacle)
             } else {
-                let cos = (heading_of(to_target) - pose.heading).cos();
-                (
-                    Command {
-                        speed: self.params.clamp_speed(cos * rho),
-                        heading: pose.heading,
-                    },
-                    BehaviorKind::Keep,
-                )
-            };
+                (toward_slot, BehaviorKind::MoveToGoal)
+            }
+        } else if blocked(range(&self.view, pose.heading)) {
+            avoid_toward = Some(pose.heading);
+            (
+                Command {
+                    speed: track_speed,
+                    heading: pose.heading,
+                },
+                BehaviorKind::AvoidObstacle,
+            )
+        } else {
+            let cos = (heading_of(to_target) - pose.heading).cos();
+            (
+                Command {
+                    speed: self.params.clamp_speed(cos * rho),
+                    heading: pose.heading,
+                },
+                BehaviorKind::Keep,
+            )
+        };
 
         if let Some(goal_heading) = avoid_toward {
             let layout = self.planner.layout();
@@ -380,7 +379,10 @@ impl Pilot for FollowerPilot {
             };
             match self.planner.plan(&request) {
                 Ok(choice) => {
-                    command.heading = self.turnable(&pose, observation.speed, choice.heading);
+                    let turns = turns.get_or_insert_with(|| {
+                        TurnCheck::new(&pose, observation.speed, self.view.points(), &turn_limits)
+                    });
+                    command.heading = self.turnable(turns, observation.speed, choice.heading);
                     // The target on the leader's circle lies along the decision heading; how far
                     // away it is sets the speed. Steering needs way on, hence the floor.
                     let to_go = avoidance_target(

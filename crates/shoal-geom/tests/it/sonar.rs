@@ -147,6 +147,38 @@ fn other_vehicles_are_seen() {
     assert!((19.0..20.0).contains(&ahead), "{ahead}");
 }
 
+/// Each beam of a noise-free scan from `pose` is, to the last bit, the minimum of the shapes' own
+/// casts (`Obstacle::cast_ray`, `VehicleHull::cast_ray`) along the same direction.
+fn assert_scan_is_the_shape_casts(
+    sonar: &Sonar,
+    world: &World,
+    hulls: &[VehicleHull],
+    pose: &Pose,
+) -> Result<(), TestCaseError> {
+    let range = sonar.max_range();
+    let scan = sonar.scan(world, hulls, pose, &mut rng(1));
+    let world_from_body = heading_vector(pose.heading);
+    for (k, &bearing) in sonar.beam_bearings().iter().enumerate() {
+        let dir = world_from_body.rotate(heading_vector(bearing));
+        let casts = world
+            .obstacles()
+            .iter()
+            .map(|o| o.cast_ray(pose.position, dir, range));
+        let best = casts
+            .chain(hulls.iter().map(|h| h.cast_ray(pose.position, dir, range)))
+            .flatten()
+            .fold(None, |b: Option<f64>, r| Some(b.map_or(r, |b| r.min(b))));
+        prop_assert_eq!(scan.beam_hit[k], best.is_some(), "beam {}", k);
+        prop_assert_eq!(
+            scan.beam_ranges[k].to_bits(),
+            best.unwrap_or(range).to_bits(),
+            "beam {}",
+            k
+        );
+    }
+    Ok(())
+}
+
 proptest! {
     #[test]
     fn ranges_are_within_zero_and_d1(
@@ -201,18 +233,7 @@ proptest! {
         let world = World::new(obstacles);
         let hulls: Vec<VehicleHull> = others.iter().map(|p| VehicleHull::at(p, 1.6, 0.2)).collect();
         let s = Sonar::new(SonarConfig { opening: deg(opening), max_range: range, sectors: 20, beams_per_sector: 3, noise: SonarNoise::default() }).unwrap();
-        let scan = s.scan(&world, &hulls, &pose, &mut rng(1));
-        let world_from_body = heading_vector(pose.heading);
-        for (k, &bearing) in s.beam_bearings().iter().enumerate() {
-            let dir = world_from_body.rotate(heading_vector(bearing));
-            let casts = world.obstacles().iter().map(|o| o.cast_ray(pose.position, dir, range));
-            let best = casts
-                .chain(hulls.iter().map(|h| h.cast_ray(pose.position, dir, range)))
-                .flatten()
-                .fold(None, |b: Option<f64>, r| Some(b.map_or(r, |b| r.min(b))));
-            prop_assert_eq!(scan.beam_hit[k], best.is_some(), "beam {}", k);
-            prop_assert_eq!(scan.beam_ranges[k].to_bits(), best.unwrap_or(range).to_bits(), "beam {}", k);
-        }
+        assert_scan_is_the_shape_casts(&s, &world, &hulls, &pose)?;
     }
 
     /// Long walls and slabs around the vehicle, beside it, across its bow, with it on an edge
@@ -232,15 +253,7 @@ proptest! {
         let world = World::new(obstacles);
         let range = 60.0;
         let s = Sonar::new(SonarConfig { opening: deg(opening), max_range: range, sectors: 64, beams_per_sector: 3, noise: SonarNoise::default() }).unwrap();
-        let scan = s.scan(&world, &[], &pose, &mut rng(1));
-        let world_from_body = heading_vector(pose.heading);
-        for (k, &bearing) in s.beam_bearings().iter().enumerate() {
-            let dir = world_from_body.rotate(heading_vector(bearing));
-            let best = world.obstacles().iter().filter_map(|o| o.cast_ray(pose.position, dir, range))
-                .fold(None, |b: Option<f64>, r| Some(b.map_or(r, |b| r.min(b))));
-            prop_assert_eq!(scan.beam_hit[k], best.is_some(), "beam {}", k);
-            prop_assert_eq!(scan.beam_ranges[k].to_bits(), best.unwrap_or(range).to_bits(), "beam {}", k);
-        }
+        assert_scan_is_the_shape_casts(&s, &world, &[], &pose)?;
     }
 
     #[test]
