@@ -5,7 +5,7 @@
 //! ground-truth checks share one exact geometry.
 
 use parry2d_f64::bounding_volume::Aabb;
-use parry2d_f64::math::Pose as Iso;
+use parry2d_f64::math::{Pose as Iso, Rotation as Rot};
 use parry2d_f64::query::{PointQuery, Ray, RayCast};
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Polyline};
 use parry2d_f64::utils::point_in_poly2d;
@@ -360,8 +360,8 @@ impl Obstacle {
                 }
             }
             Collider::Cuboid(s, iso) => RaysKind::Cuboid {
-                cuboid: s,
-                iso,
+                half: s.half_extents,
+                inverse: iso.rotation.inverse(),
                 local_origin: iso.inverse_transform_point(origin),
             },
             Collider::Convex(s) => RaysKind::Convex { poly: s, origin },
@@ -415,9 +415,11 @@ enum RaysKind<'a> {
     /// `rel` = origin - centre, `c` = |rel|^2 - r^2: parry's ball cast, with its per-ray
     /// constants hoisted.
     Circle { rel: DVec2, c: f64 },
+    /// The ray in the box's frame: parry's solid cuboid cast (`Aabb::cast_local_ray`), with the
+    /// inverse rotation hoisted.
     Cuboid {
-        cuboid: &'a Cuboid,
-        iso: &'a Iso,
+        half: DVec2,
+        inverse: Rot,
         local_origin: DVec2,
     },
     Convex {
@@ -438,13 +440,10 @@ impl RaysFrom<'_> {
         match self.kind {
             RaysKind::Circle { rel, c } => circle_toi(rel, c, dir).filter(|&t| t <= max_range),
             RaysKind::Cuboid {
-                cuboid,
-                iso,
+                half,
+                inverse,
                 local_origin,
-            } => {
-                let ray = Ray::new(local_origin, iso.rotation.inverse() * dir);
-                cuboid.cast_local_ray(&ray, max_range, true)
-            }
+            } => box_toi(local_origin, half, inverse * dir, max_range),
             RaysKind::Convex { poly, origin } => {
                 poly.cast_local_ray(&Ray::new(origin, dir), max_range, true)
             }
@@ -493,6 +492,19 @@ impl RaysFrom<'_> {
                 *range = if take { toi.min(*range) } else { *range };
                 *hit |= take;
             }
+        } else if let RaysKind::Cuboid {
+            half,
+            inverse,
+            local_origin,
+        } = self.kind
+        {
+            for ((&dir, range), hit) in beams {
+                let dir = inverse * world_from_body.rotate(dir);
+                if let Some(t) = box_toi(local_origin, half, dir, *range) {
+                    *range = t.min(*range);
+                    *hit = true;
+                }
+            }
         } else {
             for ((&dir, range), hit) in beams {
                 if let Some(t) = self.cast(world_from_body.rotate(dir), *range) {
@@ -502,6 +514,34 @@ impl RaysFrom<'_> {
             }
         }
     }
+}
+
+/// parry's solid ray-box time of impact (`Aabb::cast_local_ray` on the box `-half..half`, with
+/// `solid`), operation for operation, so the result is the same to the last bit; the two slabs are
+/// worked out side by side and the early returns folded into one test at the end.
+#[inline(always)]
+fn box_toi(origin: DVec2, half: DVec2, dir: DVec2, max_range: f64) -> Option<f64> {
+    let (mut tmin, mut tmax, mut meets) = (0.0f64, max_range, true);
+    for (o, h, d) in [(origin.x, half.x, dir.x), (origin.y, half.y, dir.y)] {
+        if d == 0.0 {
+            // Parallel to the slab: inside it or never.
+            meets &= !(o < -h || o > h);
+        } else {
+            let denom = 1.0 / d;
+            let (a, b) = ((-h - o) * denom, (h - o) * denom);
+            let (near, far) = if a > b { (b, a) } else { (a, b) };
+            // `f64::max` and `f64::min` as parry uses them: a NaN bound leaves the other.
+            if near > tmin {
+                tmin = near;
+            }
+            if far < tmax {
+                tmax = far;
+            }
+            // Once out, parry returns: whatever follows cannot bring the ray back.
+            meets &= !(tmin > tmax);
+        }
+    }
+    meets.then_some(tmin)
 }
 
 /// parry's solid ray-ball time of impact (`ray_toi_with_ball`), operation for operation, so the

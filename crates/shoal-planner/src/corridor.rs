@@ -101,6 +101,12 @@ pub fn corridor_ranges(
             approx_atan2(half_width, (dist * dist - half_width * half_width).sqrt()) + CULL_MARGIN;
         // The interval may straddle the seam at +-pi: try it at each of its three images.
         for shift in [-std::f64::consts::TAU, 0.0, std::f64::consts::TAU] {
+            // An image two sector widths clear of the fan meets no sector (the index bounds
+            // below would cross): skip the rounding work.
+            let (near_edge, far_edge) = (bearing + shift - spread, bearing + shift + spread);
+            if near_edge > half_opening + 2.0 * width || far_edge < -half_opening - 2.0 * width {
+                continue;
+            }
             // Sector i's heading is h - w (i + 1/2).
             let lo = ((half_opening - (bearing + shift + spread)) / width - 0.5)
                 .ceil()

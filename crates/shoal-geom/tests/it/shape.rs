@@ -133,6 +133,28 @@ proptest! {
         }
     }
 
+    /// Boxes, to the bit (sign of a zero range included): axis-aligned and turned, with rays
+    /// parallel to a face (a zero direction component, of either sign) and origins on faces and
+    /// corners, where parry's slab test takes its other branches.
+    #[test]
+    fn prepared_rays_equal_the_shape_cast_on_boxes(
+        cx in -10.0..10.0f64, cy in -10.0..10.0f64, hx in 0.5..8.0f64, hy in 0.5..8.0f64,
+        rotation in prop::sample::select(vec![0.0, 0.3, -1.2, std::f64::consts::FRAC_PI_2]),
+        sx in prop::sample::select(vec![-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0]),
+        sy in prop::sample::select(vec![-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0]),
+        h in -3.2..3.2f64, max_range in 0.0..40.0f64,
+    ) {
+        let center = DVec2::new(cx, cy);
+        let o = Obstacle::rect(center, DVec2::new(hx, hy), rotation).unwrap();
+        let origin = center + DVec2::from_angle(rotation).rotate(DVec2::new(sx * hx, sy * hy));
+        let rays = o.rays_from(origin);
+        let axes = [DVec2::X, DVec2::Y, -DVec2::X, -DVec2::Y, DVec2::new(1.0, -0.0), DVec2::new(-0.0, -1.0)];
+        for dir in axes.into_iter().chain([DVec2::from_angle(h), DVec2::from_angle(rotation)]) {
+            let expected = o.cast_ray(origin, dir, max_range).map(f64::to_bits);
+            prop_assert_eq!(rays.cast(dir, max_range).map(f64::to_bits), expected);
+        }
+    }
+
     /// From inside a circle, and aimed at its centre, the prepared cast agrees too.
     #[test]
     fn prepared_rays_equal_the_shape_cast_near_circles(
