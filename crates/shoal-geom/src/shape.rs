@@ -521,7 +521,14 @@ impl RaysFrom<'_> {
 /// worked out side by side and the early returns folded into one test at the end.
 #[inline(always)]
 fn box_toi(origin: DVec2, half: DVec2, dir: DVec2, max_range: f64) -> Option<f64> {
-    let (mut tmin, mut tmax, mut meets) = (0.0f64, max_range, true);
+    // `f64::max` and `f64::min`, as parry uses them, leave the other operand for a NaN: written
+    // as comparisons below, with a NaN limit read as the infinity it then acts as.
+    let limit = if max_range.is_nan() {
+        f64::INFINITY
+    } else {
+        max_range
+    };
+    let (mut tmin, mut tmax, mut meets) = (0.0f64, limit, true);
     for (o, h, d) in [(origin.x, half.x, dir.x), (origin.y, half.y, dir.y)] {
         if d == 0.0 {
             // Parallel to the slab: inside it or never.
@@ -530,7 +537,6 @@ fn box_toi(origin: DVec2, half: DVec2, dir: DVec2, max_range: f64) -> Option<f64
             let denom = 1.0 / d;
             let (a, b) = ((-h - o) * denom, (h - o) * denom);
             let (near, far) = if a > b { (b, a) } else { (a, b) };
-            // `f64::max` and `f64::min` as parry uses them: a NaN bound leaves the other.
             if near > tmin {
                 tmin = near;
             }
@@ -538,7 +544,7 @@ fn box_toi(origin: DVec2, half: DVec2, dir: DVec2, max_range: f64) -> Option<f64
                 tmax = far;
             }
             // Once out, parry returns: whatever follows cannot bring the ray back.
-            meets &= !(tmin > tmax);
+            meets &= tmin <= tmax;
         }
     }
     meets.then_some(tmin)

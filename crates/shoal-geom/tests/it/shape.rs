@@ -142,7 +142,8 @@ proptest! {
         rotation in prop::sample::select(vec![0.0, 0.3, -1.2, std::f64::consts::FRAC_PI_2]),
         sx in prop::sample::select(vec![-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0]),
         sy in prop::sample::select(vec![-2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0]),
-        h in -3.2..3.2f64, max_range in 0.0..40.0f64,
+        h in -3.2..3.2f64,
+        max_range in prop_oneof![0.0..40.0f64, Just(f64::NAN), Just(f64::INFINITY)],
     ) {
         let center = DVec2::new(cx, cy);
         let o = Obstacle::rect(center, DVec2::new(hx, hy), rotation).unwrap();
