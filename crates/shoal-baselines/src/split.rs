@@ -141,7 +141,7 @@ impl SplitPilot {
             observation.scan,
             observation.hulls,
             &self.others,
-            max_range + self.params.corridor_half_width(),
+            self.params.obstacle_reach(max_range, observation.speed),
         );
         let to_goal = goal - pose.position;
         let rho = to_goal.length();
@@ -227,7 +227,7 @@ impl SplitPilot {
             observation.scan,
             observation.hulls,
             &self.others,
-            max_range + self.params.corridor_half_width(),
+            self.params.obstacle_reach(max_range, observation.speed),
         );
 
         let leader_dir = heading_vector(leader.heading);

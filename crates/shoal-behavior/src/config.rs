@@ -136,6 +136,15 @@ impl BehaviorParams {
         self.obstacle_safety + self.clearance_margin
     }
 
+    /// How far from a vehicle sailing at `speed` an obstacle matters to a pilot that plans
+    /// clearance corridors out to `max_range` and keeps apart: the corridors reach `max_range`
+    /// plus their half-width, keeping apart as far as its horizon (the view it plans on need
+    /// hold nothing farther).
+    pub fn obstacle_reach(&self, max_range: f64, speed: f64) -> f64 {
+        (max_range + self.corridor_half_width())
+            .max(self.separation_limits(self.min_speed).obstacle_reach(speed))
+    }
+
     /// What keeping apart needs, with `min_speed` the slowest speed it may command. The
     /// clearance margin is added to d_min as it is to D_min: it absorbs what the prediction
     /// cannot know (the others' next turns, the time between decisions).

@@ -261,7 +261,7 @@ impl Pilot for FollowerPilot {
             observation.scan,
             observation.hulls,
             &self.others,
-            max_range + half_width,
+            self.params.obstacle_reach(max_range, observation.speed),
         );
 
         // Turn checks from this pose, gathered once when first needed (rule c, avoidance).

@@ -68,6 +68,14 @@ pub struct SeparationLimits {
     pub clear_ahead: f64,
 }
 
+impl SeparationLimits {
+    /// How far from the vehicle [`keep_apart`] looks for obstacle points when it sails at
+    /// `speed`, m: as far as the vehicle could get within the horizon, plus the clearance.
+    pub fn obstacle_reach(&self, speed: f64) -> f64 {
+        self.max_speed.max(speed) * self.horizon_s + self.clearance
+    }
+}
+
 /// Heading offsets tried from the desired heading, in steps of this many degrees, starboard
 /// first (the rules of the road: in a head-on meeting both vehicles turn the same way, so they
 /// pass instead of mirroring).
@@ -111,7 +119,7 @@ pub fn keep_apart(
         return desired;
     }
     // Obstacle points the vehicle could reach within the horizon.
-    let reach = limits.max_speed.max(speed) * limits.horizon_s + limits.clearance;
+    let reach = limits.obstacle_reach(speed);
     let near: Vec<DVec2> = obstacles
         .iter()
         .copied()

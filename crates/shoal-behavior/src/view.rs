@@ -63,7 +63,9 @@ fn indices_within(
 
 impl ObstacleView {
     /// Rebuilds the view from a scan and the perceived hulls, ignoring returns and hulls within
-    /// [`VEHICLE_MASK_RADIUS`] of the `vehicles`, and hulls beyond `reach` of `origin`.
+    /// [`VEHICLE_MASK_RADIUS`] of the `vehicles`. `reach` is how far from the scan's origin any
+    /// query of the view will look: hulls beyond it are left out, and hull edges are sampled
+    /// only within it (a hair beyond, never short of it).
     pub fn update(&mut self, scan: &Scan, hulls: &[Hull], vehicles: &[DVec2], reach: f64) {
         self.points.clear();
         self.hull_ids.clear();
@@ -88,9 +90,7 @@ impl ObstacleView {
             }
             self.hull_ids.push(id);
             let n = vertices.len();
-            // A long wall is sampled only where it comes within twice the reach: no query of
-            // the view looks that far, so leaving the rest out changes no answer.
-            let sampled = 2.0 * reach;
+            // A long wall is sampled only where it comes within reach: no query looks farther.
             for i in 0..n {
                 let (a, b) = (vertices[i], vertices[(i + 1) % n]);
                 let steps = if n == 1 {
@@ -99,7 +99,7 @@ impl ObstacleView {
                     (a.distance(b) / EDGE_SAMPLE_SPACING).ceil() as usize
                 };
                 self.points.push(a);
-                if let Some((first, last)) = indices_within(a, b, steps, origin, sampled) {
+                if let Some((first, last)) = indices_within(a, b, steps, origin, reach) {
                     for k in first..=last {
                         self.points.push(a.lerp(b, k as f64 / steps as f64));
                     }
