@@ -85,7 +85,7 @@ impl ObstacleView {
             {
                 continue;
             }
-            if hull.distance_to_point(origin) > reach {
+            if !hull.within(origin, reach) {
                 continue;
             }
             self.hull_ids.push(id);

@@ -195,6 +195,24 @@ impl Hull {
         self.gap(other) <= distance
     }
 
+    /// Whether the hull comes within `distance` of `point`: the same answer as
+    /// `!(self.distance_to_point(point) > distance)`, without the iterative distance query when
+    /// the hull is clearly farther (its box is) or clearly nearer (a vertex is), with the margin
+    /// of [`Hull::gap_at_most`].
+    pub fn within(&self, point: DVec2, distance: f64) -> bool {
+        const MARGIN: f64 = 1e-6;
+        let margin = MARGIN * (1.0 + distance.abs());
+        let (lo, hi) = self.aabb;
+        if (lo - point).max(point - hi).max(DVec2::ZERO).length() > distance + margin {
+            return false;
+        }
+        let clearly = distance - margin;
+        if self.vertices().iter().any(|v| v.distance(point) <= clearly) {
+            return true;
+        }
+        !(self.distance_to_point(point) > distance)
+    }
+
     /// Distance from the point to the polygon, segment or point of the vertices (without the
     /// radius of a one-return hull, so never less than [`Hull::distance_to_point`]).
     fn outline_distance(&self, p: DVec2) -> f64 {

@@ -201,6 +201,26 @@ proptest! {
         prop_assert_eq!(ha.gap_at_most(&hb, distance), ha.gap(&hb) <= distance);
         prop_assert_eq!(hb.gap_at_most(&ha, distance), hb.gap(&ha) <= distance);
     }
+
+    /// The shortcut for a hull clearly near or clearly far answers as the exact distance does,
+    /// for a point inside, beside or far off the hull, on a vertex and near one.
+    #[test]
+    fn within_is_the_distance_compared(
+        a in cloud(),
+        x in -8.0..8.0f64,
+        y in -8.0..8.0f64,
+        on_vertex in any::<prop::sample::Index>(),
+        distance in prop_oneof![Just(0.0), Just(1.0), Just(f64::NAN), 0.0..6.0f64],
+    ) {
+        let hull = Hull::from_points(&a).unwrap();
+        let vertex = *on_vertex.get(hull.vertices());
+        for point in [DVec2::new(x, y), vertex, vertex + DVec2::new(x, y) * 0.1] {
+            prop_assert_eq!(
+                hull.within(point, distance),
+                !(hull.distance_to_point(point) > distance)
+            );
+        }
+    }
 }
 
 proptest! {
