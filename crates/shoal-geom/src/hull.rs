@@ -195,8 +195,8 @@ impl Hull {
         self.gap(other) <= distance
     }
 
-    /// Whether the hull comes within `distance` of `point`: the same answer as
-    /// `!(self.distance_to_point(point) > distance)`, without the iterative distance query when
+    /// Whether the hull comes within `distance` of `point` (or either is NaN): the same answer as
+    /// comparing [`Hull::distance_to_point`], without the iterative distance query when
     /// the hull is clearly farther (its box is) or clearly nearer (a vertex is), with the margin
     /// of [`Hull::gap_at_most`].
     pub fn within(&self, point: DVec2, distance: f64) -> bool {
@@ -210,7 +210,7 @@ impl Hull {
         if self.vertices().iter().any(|v| v.distance(point) <= clearly) {
             return true;
         }
-        !(self.distance_to_point(point) > distance)
+        self.distance_to_point(point).partial_cmp(&distance) != Some(std::cmp::Ordering::Greater)
     }
 
     /// Distance from the point to the polygon, segment or point of the vertices (without the

@@ -65,14 +65,10 @@ pub fn corridor_ranges(
     out.resize(n, max_range);
     let width = layout.sector_width();
     let half_opening = 0.5 * layout.opening();
-    // Sector i + 1's heading is sector i's turned by -width: step the unit vector by one complex
-    // multiplication instead of a sin/cos per sector.
-    let step = heading_vector(-width);
-    // A span's first direction, worked out once per sector and call.
-    let mut starts: Vec<Option<DVec2>> = vec![None; n];
-    let mut dirs = |i: usize| {
-        *starts[i].get_or_insert_with(|| heading_vector(pose.heading + layout.sector_bearing(i)))
-    };
+    // Each sector's heading as a unit vector.
+    let dirs: Vec<DVec2> = (0..n)
+        .map(|i| heading_vector(pose.heading + layout.sector_bearing(i)))
+        .collect();
     let heading_dir = heading_vector(pose.heading);
     for &p in points {
         let offset = p - pose.position;
@@ -85,12 +81,10 @@ pub fn corridor_ranges(
         }
         let shortens = |range: f64| least <= range + 1e-9;
         if dist <= half_width {
-            let mut dir = dirs(0);
-            for range in out.iter_mut() {
+            for (range, &dir) in out.iter_mut().zip(&dirs) {
                 if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
                     *range = range.min(d);
                 }
-                dir = step.rotate(dir);
             }
             continue;
         }
@@ -117,16 +111,14 @@ pub fn corridor_ranges(
             if lo > hi {
                 continue;
             }
-            let span = &mut out[lo as usize..=hi as usize];
-            if !span.iter().any(|&r| shortens(r)) {
+            let (lo, hi) = (lo as usize, hi as usize);
+            if !out[lo..=hi].iter().any(|&r| shortens(r)) {
                 continue;
             }
-            let mut dir = dirs(lo as usize);
-            for range in span {
+            for (range, &dir) in out[lo..=hi].iter_mut().zip(&dirs[lo..=hi]) {
                 if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
                     *range = range.min(d);
                 }
-                dir = step.rotate(dir);
             }
         }
     }

@@ -217,7 +217,7 @@ proptest! {
         for point in [DVec2::new(x, y), vertex, vertex + DVec2::new(x, y) * 0.1] {
             prop_assert_eq!(
                 hull.within(point, distance),
-                !(hull.distance_to_point(point) > distance)
+                hull.distance_to_point(point).partial_cmp(&distance) != Some(std::cmp::Ordering::Greater)
             );
         }
     }

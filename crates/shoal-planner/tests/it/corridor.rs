@@ -28,7 +28,8 @@ fn too_close_already_means_moving_away_only() {
 }
 
 proptest! {
-    /// The per-sector ranges equal the one-heading range along each sector heading.
+    /// The per-sector ranges equal the one-heading range along each sector heading, to the bit:
+    /// the culling only leaves out points that could not lower a range.
     #[test]
     fn sector_ranges_match_single_headings(
         pts in prop::collection::vec((-80.0..80.0f64, -80.0..80.0f64), 0..60),
@@ -40,9 +41,9 @@ proptest! {
         let mut out = Vec::new();
         corridor_ranges(&layout, &pose, width, 60.0, &points, &mut out);
         for (i, &r) in out.iter().enumerate() {
-            let h = heading + layout.sector_bearing(i);
+            let h = pose.heading + layout.sector_bearing(i);
             let single = corridor_range(pose.position, h, width, 60.0, &points);
-            prop_assert!((r - single).abs() < 1e-9, "sector {}: {} vs {}", i, r, single);
+            prop_assert_eq!(r.to_bits(), single.to_bits(), "sector {}: {} vs {}", i, r, single);
         }
     }
 
