@@ -389,23 +389,40 @@ impl<'a> Prediction<'a> {
         let mut speed = self.speed;
         let mut travelled = 0.0;
         self.track.clear();
-        for _ in 0..self.steps {
+        for done in 1..=self.steps {
             // `max` also turns a NaN from a non-finite command into "no turn".
             let max_turn = (speed / self.limits.turning_radius * dt).max(0.0);
-            let turn = wrap_angle(command.heading - heading).clamp(-max_turn, max_turn);
+            let error = wrap_angle(command.heading - heading);
+            let turn = error.clamp(-max_turn, max_turn);
             if turn != 0.0 {
                 heading = wrap_angle(heading + turn);
                 dir = heading_vector(heading);
             }
-            speed += (command.speed - speed).clamp(-max_accel, max_accel);
+            let change = (command.speed - speed).clamp(-max_accel, max_accel);
+            speed += change;
             let step = dir * (speed * dt);
             position += step;
             self.track.push(position);
             if distance.is_finite() {
                 travelled += step.length();
                 if travelled >= distance {
-                    break;
+                    return;
                 }
+            }
+            if error == 0.0 && change == 0.0 {
+                // On the commanded heading at the commanded speed: every later step is this one.
+                let length = step.length();
+                for _ in done..self.steps {
+                    position += step;
+                    self.track.push(position);
+                    if distance.is_finite() {
+                        travelled += length;
+                        if travelled >= distance {
+                            return;
+                        }
+                    }
+                }
+                return;
             }
         }
     }
@@ -655,5 +672,70 @@ mod tests {
             prediction.violation(c) < prediction.violation(EAST),
             "{c:?}"
         );
+    }
+
+    /// The track, stepped plainly: every step turns and changes speed as far as allowed. Each
+    /// position comes with the length of the step to it.
+    fn plain_track(
+        pose: &Pose,
+        speed: f64,
+        command: Command,
+        limits: &SeparationLimits,
+    ) -> Vec<(DVec2, f64)> {
+        let dt = PREDICTION_STEP_S;
+        let steps = (limits.horizon_s / dt).ceil().max(1.0) as usize;
+        let (mut position, mut heading) = (pose.position, wrap_angle(pose.heading));
+        let mut dir = heading_vector(heading);
+        let mut speed = if speed.is_finite() {
+            speed.max(0.0)
+        } else {
+            0.0
+        };
+        let mut track = Vec::new();
+        for _ in 0..steps {
+            let max_turn = (speed / limits.turning_radius * dt).max(0.0);
+            let turn = wrap_angle(command.heading - heading).clamp(-max_turn, max_turn);
+            if turn != 0.0 {
+                heading = wrap_angle(heading + turn);
+                dir = heading_vector(heading);
+            }
+            speed += (command.speed - speed).clamp(-limits.speed_rate * dt, limits.speed_rate * dt);
+            let step = dir * (speed * dt);
+            position += step;
+            track.push((position, step.length()));
+        }
+        track
+    }
+
+    proptest::proptest! {
+        /// Once on the commanded heading at the commanded speed the prediction repeats its last
+        /// step instead of stepping: the track is still the plainly stepped one, to the bit.
+        #[test]
+        fn the_settled_track_is_the_stepped_one(
+            x in -50.0..50.0f64, y in -50.0..50.0f64, heading in -3.2..3.2f64,
+            speed in 0.0..2.5f64, turn in proptest::prop_oneof![proptest::strategy::Just(0.0), -3.2..3.2f64],
+            command_speed in proptest::prop_oneof![0.0..2.5f64, proptest::strategy::Just(1.5)],
+            horizon in 1.0..30.0f64,
+            distance in 0.0..80.0f64,
+        ) {
+            let limits = SeparationLimits { horizon_s: horizon, ..limits() };
+            let pose = Pose::new(DVec2::new(x, y), heading);
+            let command = Command { speed: command_speed, heading: pose.heading + turn };
+            let mut prediction = Prediction::new(&pose, speed, &[], &limits);
+            prediction.predict(command);
+            let bits = |t: &[DVec2]| t.iter().map(|p| (p.x.to_bits(), p.y.to_bits())).collect::<Vec<_>>();
+            let plain = plain_track(&pose, speed, command, &limits);
+            let positions: Vec<DVec2> = plain.iter().map(|(p, _)| *p).collect();
+            proptest::prop_assert_eq!(bits(&prediction.track), bits(&positions));
+            // Stopped at the first step that reaches `distance` of travel.
+            let mut travelled = 0.0;
+            let upto = plain.iter().position(|(_, length)| {
+                travelled += length;
+                travelled >= distance
+            });
+            prediction.predict_for(command, distance);
+            let expected = upto.map_or(&positions[..], |k| &positions[..=k]);
+            proptest::prop_assert_eq!(bits(&prediction.track), bits(expected));
+        }
     }
 }
