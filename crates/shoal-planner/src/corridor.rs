@@ -116,8 +116,16 @@ pub fn corridor_ranges(
                 continue;
             }
             for (range, &dir) in out[lo..=hi].iter_mut().zip(&dirs[lo..=hi]) {
-                if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
-                    *range = range.min(d);
+                // `travel_to_contact` for a point beyond the half-width, skipping the root where
+                // the contact, at least `along - half_width` away, cannot shorten the sector.
+                let along = offset.dot(dir);
+                if along <= 0.0 || along - half_width > *range + 1e-9 {
+                    continue;
+                }
+                let across = offset.perp_dot(dir);
+                let reach2 = half_width * half_width - across * across;
+                if reach2 >= 0.0 {
+                    *range = range.min((along - reach2.sqrt()).max(0.0));
                 }
             }
         }
