@@ -201,15 +201,7 @@ impl Fossen3DofParams {
     /// the linear fit of K_T(J) of Allen et al. (2000) as used by Fossen; braking uses K_T(0).
     #[inline]
     pub fn propeller_thrust(&self, n: f64, u_r: f64) -> f64 {
-        let d = self.propeller_diameter;
-        let d4 = d * d * d * d;
-        if n > 0.0 {
-            let va = (1.0 - self.wake_fraction) * u_r.max(0.0);
-            let slope = (self.kt_max - self.kt_0) / self.ja_max;
-            self.rho * d4 * (self.kt_0 * n * n + slope * (va / d) * n)
-        } else {
-            self.rho * d4 * self.kt_0 * n.abs() * n
-        }
+        Terms::new(self).thrust(n, u_r)
     }
 
     /// The throttle whose steady straight-line speed in still water is `speed` (m/s), from the
@@ -268,8 +260,71 @@ pub struct Fossen3Dof {
     m11: f64,
     m22: f64,
     m66: f64,
+    terms: Terms,
     state: VehicleState,
     actuators: ActuatorState,
+}
+
+/// The parts of the model's terms that depend on the parameters alone, worked out once: each is
+/// the leading part of its expression, evaluated in the same order, so the terms come out the
+/// same to the bit as written in full.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Terms {
+    /// `rho D_p^4`, and its product with K_T(0).
+    rho_d4: f64,
+    rho_d4_kt0: f64,
+    kt_0: f64,
+    /// The slope of K_T(J).
+    slope: f64,
+    /// `1 - w`, the share of the speed the propeller sees.
+    inflow: f64,
+    propeller_diameter: f64,
+    /// `1 - t`, the share of the thrust that pushes the hull.
+    push: f64,
+    /// `rho / 2`.
+    half_rho: f64,
+    /// `-rho C_d A / 2`, the surge drag per `|u_r| u_r`.
+    drag: f64,
+    /// `-c_decay`, the exponent of the damping's decay per unit speed.
+    decay: f64,
+    /// Half the hull length, the cross-flow's `k = rho D C_d,2D / 2` and `2 a^3 / 3`.
+    a: f64,
+    k: f64,
+    a3: f64,
+}
+
+impl Terms {
+    fn new(p: &Fossen3DofParams) -> Self {
+        let d = p.propeller_diameter;
+        let d4 = d * d * d * d;
+        let a = 0.5 * p.length;
+        Self {
+            rho_d4: p.rho * d4,
+            rho_d4_kt0: p.rho * d4 * p.kt_0,
+            kt_0: p.kt_0,
+            slope: (p.kt_max - p.kt_0) / p.ja_max,
+            inflow: 1.0 - p.wake_fraction,
+            propeller_diameter: d,
+            push: 1.0 - p.thrust_deduction,
+            half_rho: 0.5 * p.rho,
+            drag: -0.5 * p.rho * p.drag_coefficient * p.frontal_area(),
+            decay: -p.linear_damping_decay,
+            a,
+            k: 0.5 * p.rho * p.diameter * p.crossflow_drag_coefficient,
+            a3: 2.0 * a * a * a / 3.0,
+        }
+    }
+
+    /// [`Fossen3DofParams::propeller_thrust`].
+    #[inline]
+    fn thrust(&self, n: f64, u_r: f64) -> f64 {
+        if n > 0.0 {
+            let va = self.inflow * u_r.max(0.0);
+            self.rho_d4 * (self.kt_0 * n * n + self.slope * (va / self.propeller_diameter) * n)
+        } else {
+            self.rho_d4_kt0 * n.abs() * n
+        }
+    }
 }
 
 /// State vector: u, v, r, x, y, psi, rudder, throttle.
@@ -287,6 +342,7 @@ impl Fossen3Dof {
             m11: params.mass + params.added_mass_surge,
             m22: params.mass + params.added_mass_sway,
             m66: params.inertia_z + params.added_inertia_yaw,
+            terms: Terms::new(&params),
             params,
             state,
             actuators: ActuatorState::default(),
@@ -328,13 +384,10 @@ impl Fossen3Dof {
     /// `k = rho D C_d,2D / 2`, evaluated in closed form (exact, no strips).
     #[inline]
     fn crossflow(&self, v_r: f64, r: f64) -> (f64, f64) {
-        let p = &self.params;
-        let a = 0.5 * p.length;
-        let k = 0.5 * p.rho * p.diameter * p.crossflow_drag_coefficient;
+        let Terms { a, k, a3, .. } = self.terms;
         let (y_int, n_int) = if v_r.abs() >= (r * a).abs() {
             // w keeps the sign of v_r along the hull: w|w| = sign * w^2, a polynomial.
             let sign = v_r.signum();
-            let a3 = 2.0 * a * a * a / 3.0;
             (
                 sign * (2.0 * a * v_r * v_r + r * r * a3),
                 sign * 2.0 * v_r * r * a3,
@@ -367,18 +420,19 @@ impl Fossen3Dof {
         let ur2 = u_r * u_r + v_r * v_r;
         let speed_r = ur2.sqrt();
 
+        let terms = &self.terms;
         let n = throttle * p.propeller_max_rps;
-        let x_prop = (1.0 - p.thrust_deduction) * p.propeller_thrust(n, u_r);
+        let x_prop = terms.push * terms.thrust(n, u_r);
 
-        let lift = 0.5 * p.rho * ur2 * p.rudder_area * p.rudder_lift_coefficient;
+        let lift = terms.half_rho * ur2 * p.rudder_area * p.rudder_lift_coefficient;
         let y_rudder = -lift * rudder;
         let x_rudder = -lift * rudder * rudder;
         let n_rudder = p.rudder_x * y_rudder;
 
-        let x_drag = -0.5 * p.rho * p.drag_coefficient * p.frontal_area() * speed_r * u_r;
+        let x_drag = terms.drag * speed_r * u_r;
         let (y_cf, n_cf) = self.crossflow(v_r, r);
 
-        let decay = (-p.linear_damping_decay * speed_r).exp();
+        let decay = (terms.decay * speed_r).exp();
         let d11 = p.linear_damping_surge * decay;
         let d22 = p.linear_damping_sway * decay;
 
