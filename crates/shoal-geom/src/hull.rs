@@ -400,8 +400,9 @@ pub(crate) struct HullScratch {
 /// Same result as running parry's quickhull on the points and falling back to the two extreme
 /// inputs when that gives no polygon, but in fewer passes: the first pass finds the spread, the
 /// farthest point and the quickhull's first two extremes at once, the second sorts the points
-/// to the quickhull's first two edges and finds the extremes along the line at once, and when no
-/// point stands off that line (returns along a wall) the quickhull stops there.
+/// to the quickhull's first two edges, and when no point stands off that line (returns along a
+/// wall) the quickhull stops there; the extremes along the line are only looked for when no
+/// polygon came out.
 fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     let &origin = points.first()?;
     // The farthest from the first point (the last of equals, as `max_by` keeps), and the first
@@ -429,12 +430,11 @@ fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     }
     let vertices = &mut scratch.outline;
     vertices.clear();
-    let mut ends = Ends::new(origin, far);
     // parry's hull routine refuses a cloud of coincident points (as a ping from inside a hull
     // gives): only hand it points that span something. The spread is `far_d2`.
     if points.len() >= 3 && far_d2 > 1e-12 {
         let quickhull = &mut scratch.quickhull;
-        if quickhull.seed(points, east, west, &mut ends) && quickhull.finish(points, vertices) {
+        if quickhull.seed(points, east, west) && quickhull.finish(points, vertices) {
             vertices.dedup();
             // Keep nearly collinear vertices: dropping one would leave a return outside the hull.
             let mut area2 = crate::shape::twice_signed_area(vertices);
@@ -457,14 +457,14 @@ fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
             }
             vertices.clear();
         }
-    } else {
-        for p in &points[1..] {
-            ends.add(*p);
-        }
     }
     // Collinear (or one or two points): the segment between the two extreme inputs. They are
     // found among the inputs themselves, since a convex hull routine may return any two of a set
     // of collinear points.
+    let mut ends = Ends::new(origin, far);
+    for p in &points[1..] {
+        ends.add(*p);
+    }
     if ends.lo.1 == ends.hi.1 {
         vertices.push(ends.lo.1);
         Some(Outline::Point)
@@ -574,11 +574,11 @@ struct QuickHull {
 
 impl QuickHull {
     /// The first two edges (between the first points of greatest and least x, `east` and
-    /// `west`), with every point sorted to the one it lies beyond, each point also handed to
-    /// `ends` in input order after the first. `false` when there is nothing more to do: the
+    /// `west`), with every point sorted to the one it lies beyond. `false` when there is nothing
+    /// more to do: the
     /// points are coincident (parry's routine refuses them) or none stands off the line (the
     /// quickhull would give just its two ends).
-    fn seed(&mut self, points: &[DVec2], east: usize, west: usize, ends: &mut Ends) -> bool {
+    fn seed(&mut self, points: &[DVec2], east: usize, west: usize) -> bool {
         fn support(direction: DVec2, points: &[DVec2]) -> usize {
             let mut argmax = 0;
             let mut max = -f64::MAX;
@@ -607,10 +607,7 @@ impl QuickHull {
         }
         let mut f1 = Facet::new(p1, p2, 1, 1, points);
         let mut f2 = Facet::new(p2, p1, 0, 0, points);
-        for (i, p) in points.iter().enumerate() {
-            if i > 0 {
-                ends.add(*p);
-            }
+        for i in 0..points.len() {
             if i == p1 || i == p2 {
                 continue;
             }
