@@ -398,24 +398,18 @@ pub(crate) struct HullScratch {
 /// `None` when there are no points or any is not finite.
 ///
 /// Same result as running parry's quickhull on the points and falling back to the two extreme
-/// inputs when that gives no polygon, but in fewer passes: the first pass finds the spread, the
-/// farthest point and the quickhull's first two extremes at once, the second sorts the points
-/// to the quickhull's first two edges, and when no point stands off that line (returns along a
-/// wall) the quickhull stops there; the extremes along the line are only looked for when no
-/// polygon came out.
+/// inputs when that gives no polygon, but in fewer passes: the first pass finds the quickhull's
+/// first two extremes, the second sorts the points to the quickhull's first two edges, and when
+/// no point stands off that line (returns along a wall) the quickhull stops there. The farthest
+/// point and the extremes along the line are only looked for when no polygon came out.
 fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     let &origin = points.first()?;
-    // The farthest from the first point (the last of equals, as `max_by` keeps), and the first
-    // point of greatest and of least x (the quickhull's support points along +x and -x).
-    let (mut finite, mut far, mut far_d2) = (true, origin, 0.0f64);
+    // The first point of greatest and of least x (the quickhull's support points along +x and
+    // -x).
+    let mut finite = true;
     let (mut east, mut east_dot, mut west, mut west_dot) = (0, -f64::MAX, 0, -f64::MAX);
     for (i, p) in points.iter().enumerate() {
         finite &= p.is_finite();
-        // A sum of squares is never NaN nor -0 for finite points: `<=` orders it as `total_cmp`.
-        let d2 = p.distance_squared(origin);
-        if far_d2 <= d2 {
-            (far, far_d2) = (*p, d2);
-        }
         // The support along +-x is compared by `dot(+-X, p)`, which equals +-x but for the sign
         // of a zero, and zeros compare equal.
         if p.x > east_dot {
@@ -431,8 +425,9 @@ fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     let vertices = &mut scratch.outline;
     vertices.clear();
     // parry's hull routine refuses a cloud of coincident points (as a ping from inside a hull
-    // gives): only hand it points that span something. The spread is `far_d2`.
-    if points.len() >= 3 && far_d2 > 1e-12 {
+    // gives): only hand it points that span something, one farther than 1e-6 from the first.
+    let spread = || points.iter().any(|p| p.distance_squared(origin) > 1e-12);
+    if points.len() >= 3 && spread() {
         let quickhull = &mut scratch.quickhull;
         if quickhull.seed(points, east, west) && quickhull.finish(points, vertices) {
             vertices.dedup();
@@ -461,6 +456,15 @@ fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     // Collinear (or one or two points): the segment between the two extreme inputs. They are
     // found among the inputs themselves, since a convex hull routine may return any two of a set
     // of collinear points.
+    // The farthest from the first point (the last of equals, as `max_by` keeps). A sum of
+    // squares is never NaN nor -0 for finite points: `<=` orders it as `total_cmp`.
+    let (mut far, mut far_d2) = (origin, 0.0f64);
+    for p in points {
+        let d2 = p.distance_squared(origin);
+        if far_d2 <= d2 {
+            (far, far_d2) = (*p, d2);
+        }
+    }
     let mut ends = Ends::new(origin, far);
     for p in &points[1..] {
         ends.add(*p);
