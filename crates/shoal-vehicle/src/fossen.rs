@@ -283,7 +283,7 @@ struct Terms {
     push: f64,
     /// `rho / 2`.
     half_rho: f64,
-    /// `-rho C_d A / 2`, the surge drag per `|u_r| u_r`.
+    /// `-rho C_d A / 2`: the surge drag is this times the relative speed times `u_r`.
     drag: f64,
     /// `-c_decay`, the exponent of the damping's decay per unit speed.
     decay: f64,
