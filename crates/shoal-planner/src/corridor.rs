@@ -73,13 +73,11 @@ pub fn corridor_ranges(
     for &p in points {
         let offset = p - pose.position;
         let dist = offset.length();
-        // The disc travels at least this far before it touches the point; a sector already
-        // shorter than that (with a hair for rounding) cannot be shortened by it.
-        let least = dist - half_width;
-        if least >= max_range {
+        // The disc travels at least this far before it touches the point: no sector is longer
+        // than the range.
+        if dist - half_width >= max_range {
             continue;
         }
-        let shortens = |range: f64| least <= range + 1e-9;
         if dist <= half_width {
             for (range, &dir) in out.iter_mut().zip(&dirs) {
                 if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
@@ -112,21 +110,20 @@ pub fn corridor_ranges(
                 continue;
             }
             let (lo, hi) = (lo as usize, hi as usize);
-            if !out[lo..=hi].iter().any(|&r| shortens(r)) {
-                continue;
-            }
+            // `travel_to_contact` for a point beyond the half-width, written without branches so
+            // that the sectors are taken several at a time: where there is no contact the
+            // candidate is infinite, and `min` leaves the range as it is.
+            let half_width2 = half_width * half_width;
             for (range, &dir) in out[lo..=hi].iter_mut().zip(&dirs[lo..=hi]) {
-                // `travel_to_contact` for a point beyond the half-width, skipping the root where
-                // the contact, at least `along - half_width` away, cannot shorten the sector.
                 let along = offset.dot(dir);
-                if along <= 0.0 || along - half_width > *range + 1e-9 {
-                    continue;
-                }
                 let across = offset.perp_dot(dir);
-                let reach2 = half_width * half_width - across * across;
-                if reach2 >= 0.0 {
-                    *range = range.min((along - reach2.sqrt()).max(0.0));
-                }
+                let reach2 = half_width2 - across * across;
+                let contact = if along > 0.0 && reach2 >= 0.0 {
+                    (along - reach2.max(0.0).sqrt()).max(0.0)
+                } else {
+                    f64::INFINITY
+                };
+                *range = range.min(contact);
             }
         }
     }
