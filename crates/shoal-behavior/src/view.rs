@@ -100,9 +100,9 @@ impl ObstacleView {
                 };
                 self.points.push(a);
                 if let Some((first, last)) = indices_within(a, b, steps, origin, reach) {
-                    for k in first..=last {
-                        self.points.push(a.lerp(b, k as f64 / steps as f64));
-                    }
+                    let n = steps as f64;
+                    self.points
+                        .extend((first..last + 1).map(|k| a.lerp(b, k as f64 / n)));
                 }
             }
         }
