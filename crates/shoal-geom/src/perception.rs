@@ -120,12 +120,17 @@ fn cluster_into(
     cluster.clear();
     let mut previous: Option<&crate::sonar::SonarHit> = None;
     let r2 = radius * radius;
+    // Squared distances below this have a root below the link distance, a hair to spare for
+    // rounding: such neighbours link without the root being taken.
+    let linked2 = config.link_distance * config.link_distance * (1.0 - 1e-9);
     for hit in scan.hits.iter().filter(|h| {
         exclude
             .iter()
             .all(|e| e.distance_squared(h.point_in_world) > r2)
     }) {
-        if let Some(q) = previous {
+        if let Some(q) = previous
+            && hit.point_in_world.distance_squared(q.point_in_world) >= linked2
+        {
             // Only neighbouring beams link adaptively: a beam between them that saw nothing has
             // looked through the gap. The widened distance is only needed beyond the fixed one.
             let dphi = beam_width;
