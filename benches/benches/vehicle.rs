@@ -1,5 +1,6 @@
-//! The vehicle layer's hot paths: one RK4 step of the 3-DOF REMUS 100 model, one step of the
-//! kinematic model, one autopilot update.
+//! The vehicle layer's hot paths: one RK4 step of the 3-DOF REMUS 100 model, three of them one
+//! after the other and together (`Vehicle::step_all`), one step of the kinematic model, one
+//! autopilot update.
 
 use std::hint::black_box;
 
@@ -23,6 +24,31 @@ fn vehicle(c: &mut Criterion) {
         b.iter(|| {
             auv.step(black_box(&cmd), black_box(current), dt);
             black_box(auv.state().nu.u)
+        })
+    });
+
+    // Three vehicles, as in the formation scenarios, each under its own rudder command.
+    let mut fleet: Vec<Fossen3Dof> = (0..3)
+        .map(|i| {
+            let pose = Pose::new(DVec2::new(0.0, 20.0 * i as f64), 0.2 * i as f64);
+            Fossen3Dof::new(params, VehicleState::cruising(pose, 1.5)).expect("valid preset")
+        })
+        .collect();
+    let cmds: Vec<ActuatorCommand> = (0..3)
+        .map(|i| ActuatorCommand::new(0.6, (5.0 * i as f64 - 5.0).to_radians()))
+        .collect();
+    c.bench_function("vehicle/fossen3dof_three_in_turn", |b| {
+        b.iter(|| {
+            for (auv, cmd) in fleet.iter_mut().zip(&cmds) {
+                auv.step(black_box(cmd), black_box(current), dt);
+            }
+            black_box(fleet[2].state().nu.u)
+        })
+    });
+    c.bench_function("vehicle/fossen3dof_three_together", |b| {
+        b.iter(|| {
+            Vehicle::step_all(&mut fleet, black_box(&cmds), black_box(current), dt);
+            black_box(fleet[2].state().nu.u)
         })
     });
 

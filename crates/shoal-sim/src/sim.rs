@@ -10,7 +10,8 @@ use shoal_behavior::formation::FormationKind;
 use shoal_behavior::{BehaviorKind, Command, Decision, Message, Observation, Pilot, PilotStatus};
 use shoal_geom::{DVec2, HullMemory, Pose, Scan, Sonar, VehicleHull, World};
 use shoal_vehicle::{
-    Autopilot, AutopilotGains, BodyVelocity, Current, Fossen3Dof, Kinematic, Vehicle, VehicleState,
+    ActuatorCommand, Autopilot, AutopilotGains, BodyVelocity, Current, Fossen3Dof, Kinematic,
+    TimeStep, Vehicle, VehicleState,
 };
 
 use crate::comms::Comms;
@@ -167,9 +168,31 @@ impl Observer for () {
     fn on_tick(&mut self, _tick: &Tick<'_>) {}
 }
 
+/// Every vehicle of a run, of the scenario's one model, side by side so that they are stepped
+/// together ([`Vehicle::step_all`]); index `i` is agent `i`'s.
+enum Fleet {
+    Remus100(Vec<Fossen3Dof>),
+    Kinematic(Vec<Kinematic>),
+}
+
+impl Fleet {
+    fn get(&self, i: usize) -> &dyn Vehicle {
+        match self {
+            Fleet::Remus100(v) => &v[i],
+            Fleet::Kinematic(v) => &v[i],
+        }
+    }
+
+    fn step_all(&mut self, cmds: &[ActuatorCommand], current: DVec2, dt: TimeStep) {
+        match self {
+            Fleet::Remus100(v) => Vehicle::step_all(v, cmds, current, dt),
+            Fleet::Kinematic(v) => Vehicle::step_all(v, cmds, current, dt),
+        }
+    }
+}
+
 struct Agent {
     pilot: Box<dyn Pilot>,
-    vehicle: Box<dyn Vehicle>,
     autopilot: Autopilot,
     memory: HullMemory,
     scan: Scan,
@@ -188,6 +211,9 @@ pub struct Simulation<'s> {
     scenario: &'s Scenario,
     sonar: Sonar,
     agents: Vec<Agent>,
+    fleet: Fleet,
+    /// The autopilots' commands of the current step, by id.
+    commands: Vec<ActuatorCommand>,
     comms: Comms,
     current: Current,
     sonar_rng: ChaCha8Rng,
@@ -225,22 +251,34 @@ impl<'s> Simulation<'s> {
             });
         }
         let speed = scenario.behavior.leader_speed;
+        let initial =
+            |spec: &crate::scenario::VehicleSpec| VehicleState::cruising(spec.start, speed);
+        let (fleet, gains) = match scenario.model {
+            VehicleModel::Remus100(params) => (
+                Fleet::Remus100(
+                    scenario
+                        .vehicles
+                        .iter()
+                        .map(|spec| Fossen3Dof::new(params, initial(spec)))
+                        .collect::<Result<_, _>>()?,
+                ),
+                AutopilotGains::remus100(),
+            ),
+            VehicleModel::Kinematic(params) => (
+                Fleet::Kinematic(
+                    scenario
+                        .vehicles
+                        .iter()
+                        .map(|spec| Kinematic::new(params, initial(spec)))
+                        .collect::<Result<_, _>>()?,
+                ),
+                AutopilotGains::kinematic(),
+            ),
+        };
         let mut agents = Vec::with_capacity(pilots.len());
         for (spec, pilot) in scenario.vehicles.iter().zip(pilots) {
-            let initial = VehicleState::cruising(spec.start, speed);
-            let (vehicle, gains): (Box<dyn Vehicle>, AutopilotGains) = match scenario.model {
-                VehicleModel::Remus100(params) => (
-                    Box::new(Fossen3Dof::new(params, initial)?),
-                    AutopilotGains::remus100(),
-                ),
-                VehicleModel::Kinematic(params) => (
-                    Box::new(Kinematic::new(params, initial)?),
-                    AutopilotGains::kinematic(),
-                ),
-            };
             agents.push(Agent {
                 pilot,
-                vehicle,
                 autopilot: Autopilot::new(gains)?,
                 memory: HullMemory::new(scenario.perception)?,
                 scan: Scan::default(),
@@ -265,6 +303,8 @@ impl<'s> Simulation<'s> {
         Ok(Self {
             sonar: Sonar::new(scenario.sonar)?,
             comms: Comms::new(scenario.comms, agents.len()),
+            commands: Vec::with_capacity(agents.len()),
+            fleet,
             current: scenario.current,
             sonar_rng: seeded(scenario.seed, 1),
             comms_rng: seeded(scenario.seed, 2),
@@ -321,15 +361,16 @@ impl<'s> Simulation<'s> {
         let dt = s.dt;
         self.current.step(&mut self.current_rng, dt);
         let current = self.current.velocity();
-        for agent in &mut self.agents {
-            let cmd = agent.autopilot.update(
+        self.commands.clear();
+        for (i, agent) in self.agents.iter_mut().enumerate() {
+            self.commands.push(agent.autopilot.update(
                 agent.decision.command.speed,
                 agent.decision.command.heading,
-                agent.vehicle.state(),
+                self.fleet.get(i).state(),
                 dt,
-            );
-            agent.vehicle.step(&cmd, current, dt);
+            ));
         }
+        self.fleet.step_all(&self.commands, current, dt);
         self.step += 1;
         let t = self.time_s();
         self.observe(
@@ -344,11 +385,13 @@ impl<'s> Simulation<'s> {
 
     fn sense(&mut self, t: f64) {
         self.hulls.clear();
-        self.hulls.extend(
-            self.agents
-                .iter()
-                .map(|a| VehicleHull::at(&a.vehicle.pose(), self.hull_length, self.hull_radius)),
-        );
+        self.hulls.extend((0..self.agents.len()).map(|i| {
+            VehicleHull::at(
+                &self.fleet.get(i).pose(),
+                self.hull_length,
+                self.hull_radius,
+            )
+        }));
         for i in 0..self.agents.len() {
             self.hulls_buf.clear();
             self.hulls_buf.extend(
@@ -359,7 +402,7 @@ impl<'s> Simulation<'s> {
                     .map(|(_, h)| *h),
             );
             let agent = &mut self.agents[i];
-            let pose = agent.vehicle.pose();
+            let pose = self.fleet.get(i).pose();
             self.sonar.scan_into(
                 &self.scenario.world,
                 &self.hulls_buf,
@@ -380,11 +423,11 @@ impl<'s> Simulation<'s> {
     fn decide(&mut self, t: f64) {
         self.positions_buf.clear();
         self.positions_buf
-            .extend(self.agents.iter().map(|a| a.vehicle.pose().position));
+            .extend((0..self.agents.len()).map(|i| self.fleet.get(i).pose().position));
         for id in 0..self.agents.len() {
             let agent = &mut self.agents[id];
             self.comms.deliver(t, id, &mut agent.inbox);
-            let state = *agent.vehicle.state();
+            let state = *self.fleet.get(id).state();
             let observation = Observation {
                 time_s: t,
                 pose: state.pose,
@@ -426,8 +469,14 @@ impl<'s> Simulation<'s> {
         self.samples.clear();
         self.hulls.clear();
         self.nearest.clear();
-        for (spec, agent) in self.scenario.vehicles.iter().zip(&mut self.agents) {
-            let state = *agent.vehicle.state();
+        for (i, (spec, agent)) in self
+            .scenario
+            .vehicles
+            .iter()
+            .zip(&mut self.agents)
+            .enumerate()
+        {
+            let state = *self.fleet.get(i).state();
             let hull = VehicleHull::at(&state.pose, self.hull_length, self.hull_radius);
             let nearest = agent.near.nearest_each(
                 &self.scenario.world,

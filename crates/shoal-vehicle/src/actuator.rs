@@ -87,6 +87,23 @@ pub(crate) fn rk4<const N: usize>(
     h: f64,
     f: impl Fn(&[f64; N]) -> [f64; N],
 ) -> [f64; N] {
+    let mut xs = [*x];
+    rk4_lanes(&mut xs, 1, h, |_, x| f(x));
+    xs[0]
+}
+
+/// [`rk4`] for the first `lanes` of several independent systems, `f(i, x)` being system `i`'s
+/// derivative, taken stage by stage across them. Each system gets the same arithmetic as from
+/// [`rk4`], so the same result to the bit; but their chains of operations are independent, so
+/// the processor works on several at once instead of waiting on one chain's latencies.
+#[inline]
+pub(crate) fn rk4_lanes<const N: usize, const L: usize>(
+    xs: &mut [[f64; N]; L],
+    lanes: usize,
+    h: f64,
+    f: impl Fn(usize, &[f64; N]) -> [f64; N],
+) {
+    let lanes = lanes.min(L);
     let axpy = |a: &[f64; N], k: &[f64; N], s: f64| -> [f64; N] {
         let mut out = *a;
         for (o, ki) in out.iter_mut().zip(k) {
@@ -94,15 +111,27 @@ pub(crate) fn rk4<const N: usize>(
         }
         out
     };
-    let k1 = f(x);
-    let k2 = f(&axpy(x, &k1, 0.5 * h));
-    let k3 = f(&axpy(x, &k2, 0.5 * h));
-    let k4 = f(&axpy(x, &k3, h));
-    let mut out = *x;
-    for i in 0..N {
-        out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    let mut k1 = [[0.0; N]; L];
+    let mut k2 = [[0.0; N]; L];
+    let mut k3 = [[0.0; N]; L];
+    let mut k4 = [[0.0; N]; L];
+    for i in 0..lanes {
+        k1[i] = f(i, &xs[i]);
     }
-    out
+    for i in 0..lanes {
+        k2[i] = f(i, &axpy(&xs[i], &k1[i], 0.5 * h));
+    }
+    for i in 0..lanes {
+        k3[i] = f(i, &axpy(&xs[i], &k2[i], 0.5 * h));
+    }
+    for i in 0..lanes {
+        k4[i] = f(i, &axpy(&xs[i], &k3[i], h));
+    }
+    for i in 0..lanes {
+        for j in 0..N {
+            xs[i][j] += h / 6.0 * (k1[i][j] + 2.0 * k2[i][j] + 2.0 * k3[i][j] + k4[i][j]);
+        }
+    }
 }
 
 #[cfg(test)]

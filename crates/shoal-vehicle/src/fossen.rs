@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use shoal_geom::{DVec2, wrap_angle};
 
-use crate::actuator::{ActuatorLimits, rk4};
+use crate::actuator::{ActuatorLimits, rk4_lanes};
 use crate::error::{ParamError, finite, in_range, non_negative, positive};
 use crate::state::sanitize_current;
 use crate::state::{ActuatorCommand, ActuatorState, BodyVelocity, Hull, TimeStep, VehicleState};
@@ -457,13 +457,14 @@ impl Fossen3Dof {
     }
 }
 
-impl Vehicle for Fossen3Dof {
-    fn step(&mut self, cmd: &ActuatorCommand, current_in_world: DVec2, dt: TimeStep) {
-        let cmd = self.params.actuators.saturate(cmd);
-        let current = sanitize_current(current_in_world);
-        let (count, h) = substeps(dt.seconds(), self.params.max_substep);
+/// How many vehicles [`Fossen3Dof::step_all`] advances side by side.
+const LANES: usize = 4;
+
+impl Fossen3Dof {
+    /// The state vector of the integration.
+    fn packed(&self) -> X {
         let st = &self.state;
-        let mut x: X = [
+        [
             st.nu.u,
             st.nu.v,
             st.nu.r,
@@ -472,17 +473,11 @@ impl Vehicle for Fossen3Dof {
             st.pose.heading,
             self.actuators.rudder,
             self.actuators.throttle,
-        ];
-        for _ in 0..count {
-            x = rk4(&x, h, |x| self.derivative(x, &cmd, current));
-            x[5] = wrap_angle(x[5]);
-            let act = self.params.actuators.clamp(ActuatorState {
-                rudder: x[6],
-                throttle: x[7],
-            });
-            x[6] = act.rudder;
-            x[7] = act.throttle;
-        }
+        ]
+    }
+
+    /// Takes the state back from the integration's state vector.
+    fn unpack(&mut self, x: &X) {
         self.state.nu = BodyVelocity {
             u: x[0],
             v: x[1],
@@ -494,6 +489,86 @@ impl Vehicle for Fossen3Dof {
             rudder: x[6],
             throttle: x[7],
         };
+    }
+
+    /// Advances up to `L` vehicles whose `dt` splits into the same sub-steps, side by side.
+    fn advance<const L: usize>(
+        chunk: &mut [Self],
+        cmds: &[ActuatorCommand],
+        current: DVec2,
+        dt: TimeStep,
+    ) {
+        let lanes = chunk.len().min(cmds.len()).min(L);
+        if lanes == 0 {
+            return;
+        }
+        let (count, h) = substeps(dt.seconds(), chunk[0].params.max_substep);
+        let mut sat = [ActuatorCommand::default(); L];
+        let mut xs = [[0.0; 8]; L];
+        for i in 0..lanes {
+            sat[i] = chunk[i].params.actuators.saturate(&cmds[i]);
+            xs[i] = chunk[i].packed();
+        }
+        for _ in 0..count {
+            rk4_lanes(&mut xs, lanes, h, |i, x| {
+                chunk[i].derivative(x, &sat[i], current)
+            });
+            for (vehicle, x) in chunk[..lanes].iter().zip(&mut xs) {
+                x[5] = wrap_angle(x[5]);
+                let act = vehicle.params.actuators.clamp(ActuatorState {
+                    rudder: x[6],
+                    throttle: x[7],
+                });
+                x[6] = act.rudder;
+                x[7] = act.throttle;
+            }
+        }
+        for (vehicle, x) in chunk[..lanes].iter_mut().zip(&xs) {
+            vehicle.unpack(x);
+        }
+    }
+}
+
+impl Vehicle for Fossen3Dof {
+    fn step(&mut self, cmd: &ActuatorCommand, current_in_world: DVec2, dt: TimeStep) {
+        let current = sanitize_current(current_in_world);
+        Self::advance::<1>(
+            std::slice::from_mut(self),
+            std::slice::from_ref(cmd),
+            current,
+            dt,
+        );
+    }
+
+    /// Four vehicles at a time, stage by stage of the Runge-Kutta step (see
+    /// `rk4_lanes`): a few at once keep the processor busy while one waits on its
+    /// sines, exponentials and divisions.
+    fn step_all(
+        vehicles: &mut [Self],
+        cmds: &[ActuatorCommand],
+        current_in_world: DVec2,
+        dt: TimeStep,
+    ) {
+        let current = sanitize_current(current_in_world);
+        let n = vehicles.len().min(cmds.len());
+        for (chunk, cmds) in vehicles[..n].chunks_mut(LANES).zip(cmds[..n].chunks(LANES)) {
+            let split = substeps(dt.seconds(), chunk[0].params.max_substep);
+            if chunk
+                .iter()
+                .all(|v| substeps(dt.seconds(), v.params.max_substep) == split)
+            {
+                Self::advance::<LANES>(chunk, cmds, current, dt);
+            } else {
+                for (vehicle, cmd) in chunk.iter_mut().zip(cmds) {
+                    Self::advance::<1>(
+                        std::slice::from_mut(vehicle),
+                        std::slice::from_ref(cmd),
+                        current,
+                        dt,
+                    );
+                }
+            }
+        }
     }
 
     fn state(&self) -> &VehicleState {

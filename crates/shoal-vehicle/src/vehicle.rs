@@ -16,6 +16,23 @@ pub trait Vehicle {
     /// never fails.
     fn step(&mut self, cmd: &ActuatorCommand, current_in_world: DVec2, dt: TimeStep);
 
+    /// Steps each of several vehicles of this model under its own command (`vehicles[i]` under
+    /// `cmds[i]`; vehicles or commands without a partner are left alone), all in the same
+    /// water: the same, to the bit, as stepping them one after the other. A model may override
+    /// it to advance them side by side.
+    fn step_all(
+        vehicles: &mut [Self],
+        cmds: &[ActuatorCommand],
+        current_in_world: DVec2,
+        dt: TimeStep,
+    ) where
+        Self: Sized,
+    {
+        for (vehicle, cmd) in vehicles.iter_mut().zip(cmds) {
+            vehicle.step(cmd, current_in_world, dt);
+        }
+    }
+
     /// The current state.
     fn state(&self) -> &VehicleState;
 

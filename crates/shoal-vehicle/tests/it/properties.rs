@@ -63,8 +63,72 @@ fn run<V: Vehicle>(
     Ok(())
 }
 
+/// A fleet of REMUS 100s at the given poses and speeds, each with its own longest sub-step.
+fn fleet(starts: &[(f64, f64, f64, f64, bool)]) -> Vec<Fossen3Dof> {
+    starts
+        .iter()
+        .map(|&(x, y, heading, speed, fine)| {
+            let params = Fossen3DofParams {
+                max_substep: if fine { 0.02 } else { 0.05 },
+                ..Fossen3DofParams::remus100()
+            };
+            Fossen3Dof::new(
+                params,
+                VehicleState::cruising(Pose::new(DVec2::new(x, y), heading), speed),
+            )
+            .expect("valid")
+        })
+        .collect()
+}
+
+/// Each vehicle's state and actuators, as bits.
+fn bits(vehicles: &[Fossen3Dof]) -> Vec<[u64; 8]> {
+    vehicles
+        .iter()
+        .map(|v| {
+            let (s, a) = (v.state(), v.actuators());
+            [
+                s.pose.position.x,
+                s.pose.position.y,
+                s.pose.heading,
+                s.nu.u,
+                s.nu.v,
+                s.nu.r,
+                a.throttle,
+                a.rudder,
+            ]
+            .map(f64::to_bits)
+        })
+        .collect()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Stepping a fleet together (several at a time, stage by stage) is stepping each vehicle in
+    /// turn, to the bit: with fleets longer than one batch, vehicles whose time step splits into
+    /// different sub-steps, and fewer commands than vehicles (the rest are left alone).
+    #[test]
+    fn stepping_a_fleet_together_is_stepping_each_in_turn(
+        starts in proptest::collection::vec(
+            (-50.0f64..50.0, -50.0f64..50.0, -PI..PI, 0.0f64..2.5, any::<bool>()), 1..10),
+        cmds in proptest::collection::vec(command(), 0..10),
+        current in current(),
+        dt in 0.01f64..0.3,
+        steps in 1usize..12,
+    ) {
+        let dt = TimeStep::new(dt).unwrap();
+        let mut together = fleet(&starts);
+        let mut in_turn = fleet(&starts);
+        for _ in 0..steps {
+            Vehicle::step_all(&mut together, &cmds, current, dt);
+            for (vehicle, cmd) in in_turn.iter_mut().zip(&cmds) {
+                vehicle.step(cmd, current, dt);
+            }
+        }
+        prop_assert_eq!(bits(&together), bits(&in_turn));
+        prop_assert_eq!(&bits(&together)[cmds.len().min(starts.len())..], &bits(&fleet(&starts))[cmds.len().min(starts.len())..]);
+    }
 
     #[test]
     fn fossen_stays_finite_bounded_and_wrapped(
