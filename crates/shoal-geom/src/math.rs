@@ -93,25 +93,24 @@ pub const APPROX_ATAN2_ERROR: f64 = 2e-5;
 /// `atan2(y, x)` to within [`APPROX_ATAN2_ERROR`] (Abramowitz and Stegun 4.4.47, error 1e-5 on
 /// [0, 1]), without a libm call and with a short dependency chain: for culling intervals (which
 /// beams, which sectors), widened by more than the error, where an exact angle is not needed.
+///
+/// Written with selects rather than branches: the octant of a culling query is as good as random,
+/// and a mispredicted branch costs more than the arithmetic of both sides.
 #[inline]
 pub fn approx_atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
-    let (num, den) = if ay > ax { (ax, ay) } else { (ay, ax) };
-    if den == 0.0 {
-        return 0.0;
-    }
+    let steep = ay > ax;
+    let (num, den) = if steep { (ax, ay) } else { (ay, ax) };
+    // NaN for the zero vector, whose angle is taken to be 0 at the end.
     let z = num / den;
     let z2 = z * z;
     let poly = 0.999_866_0
         + z2 * (-0.330_299_5 + z2 * (0.180_141_0 + z2 * (-0.085_133_0 + z2 * 0.020_835_1)));
-    let mut a = z * poly;
-    if ay > ax {
-        a = FRAC_PI_2 - a;
-    }
-    if x < 0.0 {
-        a = PI - a;
-    }
-    if y < 0.0 { -a } else { a }
+    let a = z * poly;
+    let a = if steep { FRAC_PI_2 - a } else { a };
+    let a = if x < 0.0 { PI - a } else { a };
+    let a = if y < 0.0 { -a } else { a };
+    if den == 0.0 { 0.0 } else { a }
 }
 
 #[cfg(test)]
