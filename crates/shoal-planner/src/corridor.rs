@@ -12,6 +12,9 @@ use shoal_geom::{APPROX_ATAN2_ERROR, DVec2, Pose, SectorLayout, approx_atan2, he
 /// it adds up, twice over.
 const CULL_MARGIN: f64 = 4.0 * APPROX_ATAN2_ERROR + 1e-9;
 
+/// Widening of a point's sector index interval, in sectors, for rounding.
+const INDEX_SLACK: f64 = 1e-6;
+
 /// How far a disc of radius `half_width` centred at `origin` travels along the unit `dir` before
 /// it touches `point`; `None` if it never does (the point is behind or beside the corridor).
 #[inline]
@@ -64,6 +67,7 @@ pub fn corridor_ranges(
     out.clear();
     out.resize(n, max_range);
     let width = layout.sector_width();
+    let inv_width = 1.0 / width;
     let half_opening = 0.5 * layout.opening();
     // Each sector's heading as a unit vector.
     let dirs: Vec<DVec2> = (0..n)
@@ -99,31 +103,31 @@ pub fn corridor_ranges(
             if near_edge > half_opening + 2.0 * width || far_edge < -half_opening - 2.0 * width {
                 continue;
             }
-            // Sector i's heading is h - w (i + 1/2).
-            let lo = ((half_opening - (bearing + shift + spread)) / width - 0.5)
+            // Sector i's heading is h - w (i + 1/2). Multiplying by the inverse width rounds
+            // differently from dividing: the indices are widened by a hair for it.
+            let lo = ((half_opening - (bearing + shift + spread)) * inv_width - 0.5 - INDEX_SLACK)
                 .ceil()
                 .max(0.0);
-            let hi = ((half_opening - (bearing + shift - spread)) / width - 0.5)
+            let hi = ((half_opening - (bearing + shift - spread)) * inv_width - 0.5 + INDEX_SLACK)
                 .floor()
                 .min((n - 1) as f64);
             if lo > hi {
                 continue;
             }
             let (lo, hi) = (lo as usize, hi as usize);
-            // `travel_to_contact` for a point beyond the half-width, written without branches so
-            // that the sectors are taken several at a time: where there is no contact the
-            // candidate is infinite, and `min` leaves the range as it is.
-            let half_width2 = half_width * half_width;
+            // `travel_to_contact` for a point beyond the half-width, skipping the root where the
+            // contact, at least `along - half_width` away, cannot shorten the sector: most
+            // sectors' ranges are already shorter, so a branch beats taking every root.
             for (range, &dir) in out[lo..=hi].iter_mut().zip(&dirs[lo..=hi]) {
                 let along = offset.dot(dir);
+                if along <= 0.0 || along - half_width > *range + 1e-9 {
+                    continue;
+                }
                 let across = offset.perp_dot(dir);
-                let reach2 = half_width2 - across * across;
-                let contact = if along > 0.0 && reach2 >= 0.0 {
-                    (along - reach2.max(0.0).sqrt()).max(0.0)
-                } else {
-                    f64::INFINITY
-                };
-                *range = range.min(contact);
+                let reach2 = half_width * half_width - across * across;
+                if reach2 >= 0.0 {
+                    *range = range.min((along - reach2.sqrt()).max(0.0));
+                }
             }
         }
     }
