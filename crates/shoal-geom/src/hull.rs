@@ -611,6 +611,11 @@ impl QuickHull {
         }
         let mut f1 = Facet::new(p1, p2, 1, 1, points);
         let mut f2 = Facet::new(p2, p1, 0, 0, points);
+        // Returns along a wall often all lie on the line: find that out before sorting anything.
+        let off_line = |i: usize| i != p1 && i != p2 && (f1.sees(i, points) || f2.sees(i, points));
+        if p1 == p2 || !(0..points.len()).any(off_line) {
+            return false;
+        }
         for i in 0..points.len() {
             if i == p1 || i == p2 {
                 continue;
@@ -623,9 +628,6 @@ impl QuickHull {
                 // Collinear.
                 self.undecidable.push(i);
             }
-        }
-        if p1 == p2 || (self.visible.is_empty() && self.pending.is_empty()) {
-            return false;
         }
         f1.len = self.visible.len();
         f2.start = self.visible.len();
