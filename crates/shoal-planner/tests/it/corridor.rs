@@ -47,6 +47,33 @@ proptest! {
         }
     }
 
+    /// Points beside the outermost sectors' corridors, just inside and outside their reach,
+    /// where only the fan-wedge test and the culling angles tell them apart: the ranges still
+    /// equal the one-heading ranges to the bit.
+    #[test]
+    fn points_beside_the_fan_edges_match_single_headings(
+        beside in prop::collection::vec((0.3..70.0f64, 0.0..1.6f64, any::<bool>()), 1..8),
+        heading in -3.2..3.2f64, width in 0.5..15.0f64, n in 1usize..128, opening in 20.0..180.0f64,
+    ) {
+        let layout = SectorLayout::new(deg(opening), n).unwrap();
+        let pose = Pose::new(DVec2::new(3.0, -2.0), heading);
+        let points: Vec<DVec2> = beside
+            .iter()
+            .map(|&(along, out, port)| {
+                let (i, side) = if port { (0, 1.0) } else { (n - 1, -1.0) };
+                let dir = heading_vector(pose.heading + layout.sector_bearing(i));
+                pose.position + dir * along + dir.perp() * (side * out * width)
+            })
+            .collect();
+        let mut out = Vec::new();
+        corridor_ranges(&layout, &pose, width, 60.0, &points, &mut out);
+        for (i, &r) in out.iter().enumerate() {
+            let h = pose.heading + layout.sector_bearing(i);
+            let single = corridor_range(pose.position, h, width, 60.0, &points);
+            prop_assert_eq!(r.to_bits(), single.to_bits(), "sector {}: {} vs {}", i, r, single);
+        }
+    }
+
     /// Travelling the reported range along a heading never comes closer than the half-width to
     /// any point (when starting outside every point's reach).
     #[test]
