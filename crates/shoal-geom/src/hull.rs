@@ -399,9 +399,10 @@ pub(crate) struct HullScratch {
 ///
 /// Same result as running parry's quickhull on the points and falling back to the two extreme
 /// inputs when that gives no polygon, but in fewer passes: the first pass finds the quickhull's
-/// first two extremes, the second sorts the points to the quickhull's first two edges, and when
-/// no point stands off that line (returns along a wall) the quickhull stops there. The farthest
-/// point and the extremes along the line are only looked for when no polygon came out.
+/// first two extremes; the second asks whether any point stands off the line between them, and
+/// when none does (returns along a wall) the quickhull stops there, with the point farthest
+/// from the first found on the way; only otherwise are the points sorted to the quickhull's
+/// first two edges. The extremes along the line are only looked for when no polygon came out.
 fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     let &origin = points.first()?;
     // The first point of greatest and of least x (the quickhull's support points along +x and
@@ -427,9 +428,15 @@ fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     // parry's hull routine refuses a cloud of coincident points (as a ping from inside a hull
     // gives): only hand it points that span something, one farther than 1e-6 from the first.
     let spread = || points.iter().any(|p| p.distance_squared(origin) > 1e-12);
+    // The point farthest from the first, when the quickhull's seeding found it on the way.
+    let mut far = None;
     if points.len() >= 3 && spread() {
         let quickhull = &mut scratch.quickhull;
-        if quickhull.seed(points, east, west) && quickhull.finish(points, vertices) {
+        let seeded = quickhull.seed(points, east, west);
+        if let Seed::OnLine { far: line_far } = seeded {
+            far = Some(line_far);
+        }
+        if seeded == Seed::Edges && quickhull.finish(points, vertices) {
             vertices.dedup();
             // Keep nearly collinear vertices: dropping one would leave a return outside the hull.
             let mut area2 = crate::shape::twice_signed_area(vertices);
@@ -456,15 +463,7 @@ fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
     // Collinear (or one or two points): the segment between the two extreme inputs. They are
     // found among the inputs themselves, since a convex hull routine may return any two of a set
     // of collinear points.
-    // The farthest from the first point (the last of equals, as `max_by` keeps). A sum of
-    // squares is never NaN nor -0 for finite points: `<=` orders it as `total_cmp`.
-    let (mut far, mut far_d2) = (origin, 0.0f64);
-    for p in points {
-        let d2 = p.distance_squared(origin);
-        if far_d2 <= d2 {
-            (far, far_d2) = (*p, d2);
-        }
-    }
+    let far = far.unwrap_or_else(|| farthest(points, origin));
     let mut ends = Ends::new(origin, far);
     for p in &points[1..] {
         ends.add(*p);
@@ -476,6 +475,19 @@ fn outline(points: &[DVec2], scratch: &mut HullScratch) -> Option<Outline> {
         vertices.extend([ends.lo.1, ends.hi.1]);
         Some(Outline::Segment)
     }
+}
+
+/// The point farthest from `origin` (the last of equals, as `max_by` keeps). A sum of squares is
+/// never NaN nor -0 for finite points: `<=` orders it as `total_cmp`.
+fn farthest(points: &[DVec2], origin: DVec2) -> DVec2 {
+    let (mut far, mut far_d2) = (origin, 0.0f64);
+    for p in points {
+        let d2 = p.distance_squared(origin);
+        if far_d2 <= d2 {
+            (far, far_d2) = (*p, d2);
+        }
+    }
+    far
 }
 
 /// The extremes of a point set along the line from its first point to its farthest one: the
@@ -564,6 +576,18 @@ impl Facet {
     }
 }
 
+/// What seeding the quickhull came to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Seed {
+    /// The first two edges, with points beyond them: the quickhull goes on.
+    Edges,
+    /// The points are coincident (parry's routine refuses them).
+    Refused,
+    /// No point stands off the line: the quickhull would give just its two ends. `far` is the
+    /// point farthest from the first, as [`farthest`] finds it.
+    OnLine { far: DVec2 },
+}
+
 /// parry's 2-D quickhull (`transformation::convex_hull`), step for step and with the same
 /// arithmetic, so its output is the same to the bit; the lists of points beyond each edge live
 /// in one buffer instead of a vector per edge, and the buffers are kept between calls.
@@ -578,11 +602,9 @@ struct QuickHull {
 
 impl QuickHull {
     /// The first two edges (between the first points of greatest and least x, `east` and
-    /// `west`), with every point sorted to the one it lies beyond. `false` when there is nothing
-    /// more to do: the
-    /// points are coincident (parry's routine refuses them) or none stands off the line (the
-    /// quickhull would give just its two ends).
-    fn seed(&mut self, points: &[DVec2], east: usize, west: usize) -> bool {
+    /// `west`), with every point sorted to the one it lies beyond; or, when there is nothing
+    /// more to do, why not (see [`Seed`]).
+    fn seed(&mut self, points: &[DVec2], east: usize, west: usize) -> Seed {
         fn support(direction: DVec2, points: &[DVec2]) -> usize {
             let mut argmax = 0;
             let mut max = -f64::MAX;
@@ -611,10 +633,27 @@ impl QuickHull {
         }
         let mut f1 = Facet::new(p1, p2, 1, 1, points);
         let mut f2 = Facet::new(p2, p1, 0, 0, points);
-        // Returns along a wall often all lie on the line: find that out before sorting anything.
-        let off_line = |i: usize| i != p1 && i != p2 && (f1.sees(i, points) || f2.sees(i, points));
-        if p1 == p2 || !(0..points.len()).any(off_line) {
-            return false;
+        if p1 == p2 {
+            return Seed::Refused;
+        }
+        // Returns along a wall often all lie on the line: find that out before sorting anything,
+        // and the farthest point from the first on the way, which the two ends are then found
+        // from.
+        let origin = points[0];
+        let (mut far, mut far_d2) = (origin, 0.0f64);
+        let mut off_line = false;
+        for (i, p) in points.iter().enumerate() {
+            let d2 = p.distance_squared(origin);
+            if far_d2 <= d2 {
+                (far, far_d2) = (*p, d2);
+            }
+            if i != p1 && i != p2 && (f1.sees(i, points) || f2.sees(i, points)) {
+                off_line = true;
+                break;
+            }
+        }
+        if !off_line {
+            return Seed::OnLine { far };
         }
         for i in 0..points.len() {
             if i == p1 || i == p2 {
@@ -634,7 +673,7 @@ impl QuickHull {
         f2.len = self.pending.len();
         self.visible.append(&mut self.pending);
         self.facets.extend([f1, f2]);
-        true
+        Seed::Edges
     }
 
     /// Grows the seeded edges into the hull; its vertices, counter-clockwise, into `out`.
