@@ -251,25 +251,23 @@ impl<'s> Simulation<'s> {
             });
         }
         let speed = scenario.behavior.leader_speed;
-        let initial =
-            |spec: &crate::scenario::VehicleSpec| VehicleState::cruising(spec.start, speed);
+        let starts = scenario
+            .vehicles
+            .iter()
+            .map(|spec| VehicleState::cruising(spec.start, speed));
         let (fleet, gains) = match scenario.model {
             VehicleModel::Remus100(params) => (
                 Fleet::Remus100(
-                    scenario
-                        .vehicles
-                        .iter()
-                        .map(|spec| Fossen3Dof::new(params, initial(spec)))
+                    starts
+                        .map(|s| Fossen3Dof::new(params, s))
                         .collect::<Result<_, _>>()?,
                 ),
                 AutopilotGains::remus100(),
             ),
             VehicleModel::Kinematic(params) => (
                 Fleet::Kinematic(
-                    scenario
-                        .vehicles
-                        .iter()
-                        .map(|spec| Kinematic::new(params, initial(spec)))
+                    starts
+                        .map(|s| Kinematic::new(params, s))
                         .collect::<Result<_, _>>()?,
                 ),
                 AutopilotGains::kinematic(),
