@@ -27,6 +27,31 @@ fn too_close_already_means_moving_away_only() {
     assert_eq!(corridor_range(DVec2::ZERO, 0.0, 11.0, 60.0, &points), 60.0);
 }
 
+/// Every sector's range from [`corridor_ranges`] equals [`corridor_range`] along the sector's
+/// heading, to the bit (60 m range).
+fn same_as_single_headings(
+    layout: &SectorLayout,
+    pose: &Pose,
+    width: f64,
+    points: &[DVec2],
+) -> Result<(), TestCaseError> {
+    let mut out = Vec::new();
+    corridor_ranges(layout, pose, width, 60.0, points, &mut out);
+    for (i, &r) in out.iter().enumerate() {
+        let h = pose.heading + layout.sector_bearing(i);
+        let single = corridor_range(pose.position, h, width, 60.0, points);
+        prop_assert_eq!(
+            r.to_bits(),
+            single.to_bits(),
+            "sector {}: {} vs {}",
+            i,
+            r,
+            single
+        );
+    }
+    Ok(())
+}
+
 proptest! {
     /// The per-sector ranges equal the one-heading range along each sector heading, to the bit:
     /// the culling only leaves out points that could not lower a range.
@@ -38,18 +63,12 @@ proptest! {
         let points: Vec<DVec2> = pts.iter().map(|&(x, y)| DVec2::new(x, y)).collect();
         let layout = SectorLayout::new(deg(opening), n).unwrap();
         let pose = Pose::new(DVec2::ZERO, heading);
-        let mut out = Vec::new();
-        corridor_ranges(&layout, &pose, width, 60.0, &points, &mut out);
-        for (i, &r) in out.iter().enumerate() {
-            let h = pose.heading + layout.sector_bearing(i);
-            let single = corridor_range(pose.position, h, width, 60.0, &points);
-            prop_assert_eq!(r.to_bits(), single.to_bits(), "sector {}: {} vs {}", i, r, single);
-        }
+        same_as_single_headings(&layout, &pose, width, &points)?;
     }
 
     /// Points beside the outermost sectors' corridors, just inside and outside their reach,
-    /// where only the fan-wedge test and the culling angles tell them apart: the ranges still
-    /// equal the one-heading ranges to the bit.
+    /// where only the culling angles tell them apart: the ranges still equal the one-heading
+    /// ranges to the bit.
     #[test]
     fn points_beside_the_fan_edges_match_single_headings(
         beside in prop::collection::vec((0.3..70.0f64, 0.0..1.6f64, any::<bool>()), 1..8),
@@ -65,13 +84,7 @@ proptest! {
                 pose.position + dir * along + dir.perp() * (side * out * width)
             })
             .collect();
-        let mut out = Vec::new();
-        corridor_ranges(&layout, &pose, width, 60.0, &points, &mut out);
-        for (i, &r) in out.iter().enumerate() {
-            let h = pose.heading + layout.sector_bearing(i);
-            let single = corridor_range(pose.position, h, width, 60.0, &points);
-            prop_assert_eq!(r.to_bits(), single.to_bits(), "sector {}: {} vs {}", i, r, single);
-        }
+        same_as_single_headings(&layout, &pose, width, &points)?;
     }
 
     /// Travelling the reported range along a heading never comes closer than the half-width to
