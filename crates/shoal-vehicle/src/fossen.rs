@@ -407,7 +407,10 @@ impl Fossen3Dof {
     }
 
     /// Time derivative of the full state under a saturated command and a world current.
-    #[inline]
+    ///
+    /// Always inlined: called on its own, it hands its result back through memory, and the
+    /// integration's wide reads of it then wait on the narrow writes.
+    #[inline(always)]
     fn derivative(&self, x: &X, cmd: &ActuatorCommand, current: DVec2) -> X {
         let p = &self.params;
         let [u, v, r, _, _, psi, rudder, throttle] = *x;
