@@ -15,6 +15,9 @@ const CULL_MARGIN: f64 = 4.0 * APPROX_ATAN2_ERROR + 1e-9;
 /// Widening of a point's sector index interval, in sectors, for rounding.
 const INDEX_SLACK: f64 = 1e-6;
 
+/// Points whose culling arithmetic is done side by side.
+const CHUNK: usize = 4;
+
 /// How far a disc of radius `half_width` centred at `origin` travels along the unit `dir` before
 /// it touches `point`; `None` if it never does (the point is behind or beside the corridor).
 #[inline]
@@ -74,59 +77,79 @@ pub fn corridor_ranges(
         .map(|i| heading_vector(pose.heading + layout.sector_bearing(i)))
         .collect();
     let heading_dir = heading_vector(pose.heading);
-    for &p in points {
-        let offset = p - pose.position;
-        let dist = offset.length();
-        // The disc travels at least this far before it touches the point: no sector is longer
-        // than the range.
-        if dist - half_width >= max_range {
-            continue;
+    let origin = pose.position;
+    for chunk in points.chunks(CHUNK) {
+        // Each point's offset, distance, bearing and angular spread, a few points at a time: the
+        // arithmetic of one point at a time, but in straight lines that the processor runs side
+        // by side (their square roots and divisions are most of a point's cost).
+        let (mut ox, mut oy) = ([0.0; CHUNK], [0.0; CHUNK]);
+        for (j, p) in chunk.iter().enumerate() {
+            (ox[j], oy[j]) = (p.x - origin.x, p.y - origin.y);
         }
-        if dist <= half_width {
-            for (range, &dir) in out.iter_mut().zip(&dirs) {
-                if let Some(d) = travel_to_contact(pose.position, dir, half_width, p) {
-                    *range = range.min(d);
+        let (mut dists, mut bearings, mut spreads) = ([0.0; CHUNK], [0.0; CHUNK], [0.0; CHUNK]);
+        for j in 0..CHUNK {
+            let offset = DVec2::new(ox[j], oy[j]);
+            let dist = offset.length();
+            dists[j] = dist;
+            bearings[j] = approx_atan2(heading_dir.perp_dot(offset), heading_dir.dot(offset));
+            // NaN for a point within the half-width, which does not use it.
+            spreads[j] = approx_atan2(half_width, (dist * dist - half_width * half_width).sqrt())
+                + CULL_MARGIN;
+        }
+        for (j, &p) in chunk.iter().enumerate() {
+            let (offset, dist) = (DVec2::new(ox[j], oy[j]), dists[j]);
+            // The disc travels at least this far before it touches the point: no sector is
+            // longer than the range.
+            if dist - half_width >= max_range {
+                continue;
+            }
+            if dist <= half_width {
+                for (range, &dir) in out.iter_mut().zip(&dirs) {
+                    if let Some(d) = travel_to_contact(origin, dir, half_width, p) {
+                        *range = range.min(d);
+                    }
                 }
-            }
-            continue;
-        }
-        // Which sectors the point can touch: a culling interval, so approximate angles widened
-        // past their error do (a sector too many only finds no contact).
-        let bearing = approx_atan2(heading_dir.perp_dot(offset), heading_dir.dot(offset));
-        let spread =
-            approx_atan2(half_width, (dist * dist - half_width * half_width).sqrt()) + CULL_MARGIN;
-        // The interval may straddle the seam at +-pi: try it at each of its three images.
-        for shift in [-std::f64::consts::TAU, 0.0, std::f64::consts::TAU] {
-            // An image two sector widths clear of the fan meets no sector (the index bounds
-            // below would cross): skip the rounding work.
-            let (near_edge, far_edge) = (bearing + shift - spread, bearing + shift + spread);
-            if near_edge > half_opening + 2.0 * width || far_edge < -half_opening - 2.0 * width {
                 continue;
             }
-            // Sector i's heading is h - w (i + 1/2). Multiplying by the inverse width rounds
-            // differently from dividing: the indices are widened by a hair for it.
-            let lo = ((half_opening - (bearing + shift + spread)) * inv_width - 0.5 - INDEX_SLACK)
-                .ceil()
-                .max(0.0);
-            let hi = ((half_opening - (bearing + shift - spread)) * inv_width - 0.5 + INDEX_SLACK)
-                .floor()
-                .min((n - 1) as f64);
-            if lo > hi {
-                continue;
-            }
-            let (lo, hi) = (lo as usize, hi as usize);
-            // `travel_to_contact` for a point beyond the half-width, skipping the root where the
-            // contact, at least `along - half_width` away, cannot shorten the sector: most
-            // sectors' ranges are already shorter, so a branch beats taking every root.
-            for (range, &dir) in out[lo..=hi].iter_mut().zip(&dirs[lo..=hi]) {
-                let along = offset.dot(dir);
-                if along <= 0.0 || along - half_width > *range + 1e-9 {
+            let (bearing, spread) = (bearings[j], spreads[j]);
+            // Which sectors the point can touch: a culling interval, so approximate angles
+            // widened past their error do (a sector too many only finds no contact). The interval
+            // may straddle the seam at +-pi: try it at each of its three images.
+            for shift in [-std::f64::consts::TAU, 0.0, std::f64::consts::TAU] {
+                // An image two sector widths clear of the fan meets no sector (the index bounds
+                // below would cross): skip the rounding work.
+                let (near_edge, far_edge) = (bearing + shift - spread, bearing + shift + spread);
+                if near_edge > half_opening + 2.0 * width || far_edge < -half_opening - 2.0 * width
+                {
                     continue;
                 }
-                let across = offset.perp_dot(dir);
-                let reach2 = half_width * half_width - across * across;
-                if reach2 >= 0.0 {
-                    *range = range.min((along - reach2.sqrt()).max(0.0));
+                // Sector i's heading is h - w (i + 1/2). Multiplying by the inverse width rounds
+                // differently from dividing: the indices are widened by a hair for it.
+                let lo =
+                    ((half_opening - (bearing + shift + spread)) * inv_width - 0.5 - INDEX_SLACK)
+                        .ceil()
+                        .max(0.0);
+                let hi = ((half_opening - (bearing + shift - spread)) * inv_width - 0.5
+                    + INDEX_SLACK)
+                    .floor()
+                    .min((n - 1) as f64);
+                if lo > hi {
+                    continue;
+                }
+                let (lo, hi) = (lo as usize, hi as usize);
+                // `travel_to_contact` for a point beyond the half-width, skipping the root where
+                // the contact, at least `along - half_width` away, cannot shorten the sector: most
+                // sectors' ranges are already shorter, so a branch beats taking every root.
+                for (range, &dir) in out[lo..=hi].iter_mut().zip(&dirs[lo..=hi]) {
+                    let along = offset.dot(dir);
+                    if along <= 0.0 || along - half_width > *range + 1e-9 {
+                        continue;
+                    }
+                    let across = offset.perp_dot(dir);
+                    let reach2 = half_width * half_width - across * across;
+                    if reach2 >= 0.0 {
+                        *range = range.min((along - reach2.sqrt()).max(0.0));
+                    }
                 }
             }
         }
