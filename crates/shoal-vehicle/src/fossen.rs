@@ -513,9 +513,13 @@ impl Fossen3Dof {
             xs[i] = chunk[i].packed();
         }
         for _ in 0..count {
-            rk4_lanes(&mut xs, lanes, h, |i, x| {
-                chunk[i].derivative(x, &sat[i], current)
-            });
+            rk4_lanes(
+                &mut xs,
+                lanes,
+                h,
+                #[inline(always)]
+                |i, x| chunk[i].derivative(x, &sat[i], current),
+            );
             for (vehicle, x) in chunk[..lanes].iter().zip(&mut xs) {
                 x[5] = wrap_angle(x[5]);
                 let act = vehicle.params.actuators.clamp(ActuatorState {
