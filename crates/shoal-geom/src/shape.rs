@@ -327,6 +327,17 @@ impl Obstacle {
         }
     }
 
+    /// [`Obstacle::distance_to_point`] for each of several points, the same to the bit: the
+    /// obstacle's kind is looked up once, and the points' arithmetic runs side by side.
+    pub fn distances_to_points<const N: usize>(&self, points: &[DVec2; N]) -> [f64; N] {
+        match &self.collider {
+            Collider::Ball(s, iso) => points.map(|p| s.distance_to_point(iso, p, true)),
+            Collider::Cuboid(s, iso) => points.map(|p| s.distance_to_point(iso, p, true)),
+            Collider::Convex(s) => points.map(|p| s.distance_to_local_point(p, true)),
+            Collider::Concave(_) => points.map(|p| self.distance_to_point(p)),
+        }
+    }
+
     /// Range along the unit direction `dir` from `origin` to the obstacle's surface, if it is hit
     /// within `max_range`. A ray starting inside the obstacle hits at range 0 (it is solid).
     pub fn cast_ray(&self, origin: DVec2, dir: DVec2, max_range: f64) -> Option<f64> {

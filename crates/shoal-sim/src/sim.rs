@@ -632,9 +632,8 @@ impl NearCache {
         }
         let mut best = [None; 3];
         for &id in &self.ids {
-            let obstacle = &world.obstacles()[id];
-            for (p, b) in points.iter().zip(&mut best) {
-                let d = obstacle.distance_to_point(*p);
+            let distances = world.obstacles()[id].distances_to_points(points);
+            for (&d, b) in distances.iter().zip(&mut best) {
                 if d <= max_distance && b.is_none_or(|(_, bd): (usize, f64)| d < bd) {
                     *b = Some((id, d));
                 }

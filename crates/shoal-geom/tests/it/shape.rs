@@ -98,6 +98,18 @@ proptest! {
         if o.contains(p) { prop_assert_eq!(d, 0.0); } else { prop_assert!(d > 0.0); }
     }
 
+    /// Several points at once get each point's own distance, to the bit, for every kind of
+    /// obstacle, inside and out.
+    #[test]
+    fn distances_to_points_are_each_points_distance(
+        o in crate::obstacle(10.0),
+        pts in prop::array::uniform3((-20.0..20.0f64, -20.0..20.0f64)),
+    ) {
+        let points = pts.map(|(x, y)| DVec2::new(x, y));
+        let each = points.map(|p| o.distance_to_point(p).to_bits());
+        prop_assert_eq!(o.distances_to_points(&points).map(f64::to_bits), each);
+    }
+
     #[test]
     fn bounding_circle_contains_the_outline(o in crate::obstacle(10.0)) {
         let (c, r) = o.bounding_circle();
