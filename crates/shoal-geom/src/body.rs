@@ -20,10 +20,21 @@ pub struct VehicleHull {
 impl VehicleHull {
     /// The hull of a vehicle of `length` and `radius` (m) at `pose`, centred on the pose.
     pub fn at(pose: &Pose, length: f64, radius: f64) -> Self {
+        Self::facing(
+            pose.position,
+            DVec2::from_angle(pose.heading),
+            length,
+            radius,
+        )
+    }
+
+    /// [`VehicleHull::at`] with the heading given as its unit vector, `DVec2::from_angle` of it
+    /// (the same hull to the bit), for a caller that has it at hand.
+    pub fn facing(position: DVec2, heading: DVec2, length: f64, radius: f64) -> Self {
         let half = (0.5 * length - radius).max(0.0);
         Self {
-            stern: pose.world_from_body(DVec2::new(-half, 0.0)),
-            bow: pose.world_from_body(DVec2::new(half, 0.0)),
+            stern: position + heading.rotate(DVec2::new(-half, 0.0)),
+            bow: position + heading.rotate(DVec2::new(half, 0.0)),
             radius,
         }
     }

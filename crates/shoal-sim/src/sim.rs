@@ -384,8 +384,10 @@ impl<'s> Simulation<'s> {
     fn sense(&mut self, t: f64) {
         self.hulls.clear();
         self.hulls.extend((0..self.agents.len()).map(|i| {
-            VehicleHull::at(
-                &self.fleet.get(i).pose(),
+            let vehicle = self.fleet.get(i);
+            VehicleHull::facing(
+                vehicle.pose().position,
+                vehicle.heading_vector(),
                 self.hull_length,
                 self.hull_radius,
             )
@@ -474,8 +476,14 @@ impl<'s> Simulation<'s> {
             .zip(&mut self.agents)
             .enumerate()
         {
-            let state = *self.fleet.get(i).state();
-            let hull = VehicleHull::at(&state.pose, self.hull_length, self.hull_radius);
+            let vehicle = self.fleet.get(i);
+            let state = *vehicle.state();
+            let hull = VehicleHull::facing(
+                state.pose.position,
+                vehicle.heading_vector(),
+                self.hull_length,
+                self.hull_radius,
+            );
             let nearest = agent.near.nearest_each(
                 &self.scenario.world,
                 &probe_points(&hull),

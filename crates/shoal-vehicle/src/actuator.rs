@@ -88,12 +88,13 @@ pub(crate) fn rk4<const N: usize>(
     f: impl Fn(&[f64; N]) -> [f64; N],
 ) -> [f64; N] {
     let mut xs = [*x];
-    rk4_lanes(&mut xs, 1, h, |_, x| f(x));
+    rk4_lanes(&mut xs, 1, h, |_, x, _| f(x));
     xs[0]
 }
 
-/// [`rk4`] for the first `lanes` of several independent systems, `f(i, x)` being system `i`'s
-/// derivative, taken stage by stage across them. Each system gets the same arithmetic as from
+/// [`rk4`] for the first `lanes` of several independent systems, `f(i, x, first)` being system
+/// `i`'s derivative at `x` (`first` when `x` is the step's starting state), taken stage by stage
+/// across them. Each system gets the same arithmetic as from
 /// [`rk4`], so the same result to the bit; but their chains of operations are independent, so
 /// the processor works on several at once instead of waiting on one chain's latencies.
 #[inline]
@@ -101,7 +102,7 @@ pub(crate) fn rk4_lanes<const N: usize, const L: usize>(
     xs: &mut [[f64; N]; L],
     lanes: usize,
     h: f64,
-    f: impl Fn(usize, &[f64; N]) -> [f64; N],
+    f: impl Fn(usize, &[f64; N], bool) -> [f64; N],
 ) {
     let lanes = lanes.min(L);
     let axpy = |a: &[f64; N], k: &[f64; N], s: f64| -> [f64; N] {
@@ -116,16 +117,16 @@ pub(crate) fn rk4_lanes<const N: usize, const L: usize>(
     let mut k3 = [[0.0; N]; L];
     let mut k4 = [[0.0; N]; L];
     for i in 0..lanes {
-        k1[i] = f(i, &xs[i]);
+        k1[i] = f(i, &xs[i], true);
     }
     for i in 0..lanes {
-        k2[i] = f(i, &axpy(&xs[i], &k1[i], 0.5 * h));
+        k2[i] = f(i, &axpy(&xs[i], &k1[i], 0.5 * h), false);
     }
     for i in 0..lanes {
-        k3[i] = f(i, &axpy(&xs[i], &k2[i], 0.5 * h));
+        k3[i] = f(i, &axpy(&xs[i], &k2[i], 0.5 * h), false);
     }
     for i in 0..lanes {
-        k4[i] = f(i, &axpy(&xs[i], &k3[i], h));
+        k4[i] = f(i, &axpy(&xs[i], &k3[i], h), false);
     }
     for i in 0..lanes {
         for j in 0..N {

@@ -262,6 +262,9 @@ pub struct Fossen3Dof {
     m66: f64,
     terms: Terms,
     state: VehicleState,
+    /// `(sin, cos)` of the state's heading: the first Runge-Kutta stage of the next step needs
+    /// it, and so does whoever places the hull in between.
+    heading_sin_cos: (f64, f64),
     actuators: ActuatorState,
 }
 
@@ -344,6 +347,7 @@ impl Fossen3Dof {
             m66: params.inertia_z + params.added_inertia_yaw,
             terms: Terms::new(&params),
             params,
+            heading_sin_cos: state.pose.heading.sin_cos(),
             state,
             actuators: ActuatorState::default(),
         })
@@ -364,6 +368,7 @@ impl Fossen3Dof {
         state.validate()?;
         self.state = state;
         self.state.pose.heading = wrap_angle(state.pose.heading);
+        self.heading_sin_cos = self.state.pose.heading.sin_cos();
         Ok(())
     }
 
@@ -406,15 +411,22 @@ impl Fossen3Dof {
         (-k * y_int, -k * n_int)
     }
 
-    /// Time derivative of the full state under a saturated command and a world current.
+    /// Time derivative of the full state under a saturated command and a world current;
+    /// `heading_sin_cos` is `(sin, cos)` of `x`'s heading when it is known already.
     ///
     /// Always inlined: called on its own, it hands its result back through memory, and the
     /// integration's wide reads of it then wait on the narrow writes.
     #[inline(always)]
-    fn derivative(&self, x: &X, cmd: &ActuatorCommand, current: DVec2) -> X {
+    fn derivative(
+        &self,
+        x: &X,
+        cmd: &ActuatorCommand,
+        current: DVec2,
+        heading_sin_cos: Option<(f64, f64)>,
+    ) -> X {
         let p = &self.params;
         let [u, v, r, _, _, psi, rudder, throttle] = *x;
-        let (s, c) = psi.sin_cos();
+        let (s, c) = heading_sin_cos.unwrap_or_else(|| psi.sin_cos());
         // Current in the body frame, and its rate of change seen from the rotating body.
         let u_c = c * current.x + s * current.y;
         let v_c = -s * current.x + c * current.y;
@@ -479,8 +491,10 @@ impl Fossen3Dof {
         ]
     }
 
-    /// Takes the state back from the integration's state vector.
-    fn unpack(&mut self, x: &X) {
+    /// Takes the state back from the integration's state vector, and `(sin, cos)` of its
+    /// heading.
+    fn unpack(&mut self, x: &X, heading_sin_cos: (f64, f64)) {
+        self.heading_sin_cos = heading_sin_cos;
         self.state.nu = BodyVelocity {
             u: x[0],
             v: x[1],
@@ -508,19 +522,23 @@ impl Fossen3Dof {
         let (count, h) = substeps(dt.seconds(), chunk[0].params.max_substep);
         let mut sat = [ActuatorCommand::default(); L];
         let mut xs = [[0.0; 8]; L];
+        let mut sin_cos = [(0.0, 1.0); L];
         for i in 0..lanes {
             sat[i] = chunk[i].params.actuators.saturate(&cmds[i]);
             xs[i] = chunk[i].packed();
+            sin_cos[i] = chunk[i].heading_sin_cos;
         }
         for _ in 0..count {
+            // The first stage starts from the sub-step's starting state, whose heading's sine
+            // and cosine are known.
             rk4_lanes(
                 &mut xs,
                 lanes,
                 h,
                 #[inline(always)]
-                |i, x| chunk[i].derivative(x, &sat[i], current),
+                |i, x, first| chunk[i].derivative(x, &sat[i], current, first.then_some(sin_cos[i])),
             );
-            for (vehicle, x) in chunk[..lanes].iter().zip(&mut xs) {
+            for ((vehicle, x), sc) in chunk[..lanes].iter().zip(&mut xs).zip(&mut sin_cos) {
                 x[5] = wrap_angle(x[5]);
                 let act = vehicle.params.actuators.clamp(ActuatorState {
                     rudder: x[6],
@@ -528,10 +546,11 @@ impl Fossen3Dof {
                 });
                 x[6] = act.rudder;
                 x[7] = act.throttle;
+                *sc = x[5].sin_cos();
             }
         }
-        for (vehicle, x) in chunk[..lanes].iter_mut().zip(&xs) {
-            vehicle.unpack(x);
+        for ((vehicle, x), &sc) in chunk[..lanes].iter_mut().zip(&xs).zip(&sin_cos) {
+            vehicle.unpack(x, sc);
         }
     }
 }
@@ -588,6 +607,11 @@ impl Vehicle for Fossen3Dof {
 
     fn hull(&self) -> Hull {
         self.params.hull()
+    }
+
+    fn heading_vector(&self) -> DVec2 {
+        let (sin, cos) = self.heading_sin_cos;
+        DVec2::new(cos, sin)
     }
 }
 

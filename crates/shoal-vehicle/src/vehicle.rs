@@ -51,6 +51,12 @@ pub trait Vehicle {
     fn speed(&self) -> f64 {
         self.state().nu.speed()
     }
+
+    /// The heading as a unit vector, `(cos, sin)` of it: what `DVec2::from_angle` gives. A model
+    /// that has it at hand may return it instead of taking the sine and cosine again.
+    fn heading_vector(&self) -> DVec2 {
+        DVec2::from_angle(self.state().pose.heading)
+    }
 }
 
 impl<V: Vehicle + ?Sized> Vehicle for Box<V> {
@@ -68,6 +74,10 @@ impl<V: Vehicle + ?Sized> Vehicle for Box<V> {
 
     fn hull(&self) -> Hull {
         (**self).hull()
+    }
+
+    fn heading_vector(&self) -> DVec2 {
+        (**self).heading_vector()
     }
 }
 

@@ -186,3 +186,29 @@ fn a_current_carries_the_vehicle_with_the_water() {
     let v = auv.state().velocity_in_world();
     assert!((v - DVec2::new(0.0, 0.5)).length() < 0.05, "velocity {v:?}");
 }
+
+/// The heading vector follows the heading however it is set: from the start, by `set_state`
+/// (both given unwrapped), and by stepping.
+#[test]
+fn the_heading_vector_is_the_headings_unit_vector() {
+    let exact = |v: &Fossen3Dof| {
+        v.heading_vector().to_array().map(f64::to_bits)
+            == DVec2::from_angle(v.state().pose.heading)
+                .to_array()
+                .map(f64::to_bits)
+    };
+    let mut auv = Fossen3Dof::remus100(VehicleState::cruising(
+        Pose::new(DVec2::ZERO, 7.0),
+        1.5,
+    ))
+    .unwrap();
+    assert!(exact(&auv));
+    let mut st = *auv.state();
+    st.pose.heading = -4.0;
+    auv.set_state(st).unwrap();
+    assert!(exact(&auv));
+    for _ in 0..20 {
+        auv.step(&ActuatorCommand::new(0.8, 0.2), DVec2::new(0.3, -0.2), dt());
+        assert!(exact(&auv));
+    }
+}

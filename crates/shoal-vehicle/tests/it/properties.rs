@@ -46,6 +46,18 @@ fn check_sane(st: &VehicleState) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// A model's heading vector is the unit vector of its heading, to the bit.
+fn check_heading_vector<V: Vehicle>(v: &V) -> Result<(), TestCaseError> {
+    let expected = DVec2::from_angle(v.state().pose.heading);
+    prop_assert_eq!(
+        v.heading_vector().to_array().map(f64::to_bits),
+        expected.to_array().map(f64::to_bits),
+        "heading {}",
+        v.state().pose.heading
+    );
+    Ok(())
+}
+
 fn run<V: Vehicle>(
     v: &mut V,
     cmds: &[(ActuatorCommand, u8)],
@@ -56,6 +68,7 @@ fn run<V: Vehicle>(
         for _ in 0..*n {
             v.step(cmd, current, dt);
             check_sane(v.state())?;
+            check_heading_vector(v)?;
             let a = v.actuators();
             prop_assert!(a.throttle.abs() <= 1.0 && a.rudder.abs() <= v.hull().length); // finite
         }
@@ -127,6 +140,9 @@ proptest! {
             }
         }
         prop_assert_eq!(bits(&together), bits(&in_turn));
+        for vehicle in &together {
+            check_heading_vector(vehicle)?;
+        }
         prop_assert_eq!(&bits(&together)[cmds.len().min(starts.len())..], &bits(&fleet(&starts))[cmds.len().min(starts.len())..]);
     }
 
