@@ -294,7 +294,7 @@ impl TurnCheck {
         for position in &self.prediction.track {
             travelled += position.distance(previous);
             previous = *position;
-            if self.near.iter().any(|p| p.distance_squared(*position) < w2) {
+            if any_within(&self.near, *position, w2) {
                 return false;
             }
             if travelled >= limits.clear_ahead {
@@ -303,6 +303,15 @@ impl TurnCheck {
         }
         true
     }
+}
+
+/// Whether any of `points` lies nearer than the root of `r2` to `center`. Four points at a time
+/// with no early exit among the four: straight-line code the compiler vectorises.
+fn any_within(points: &[DVec2], center: DVec2, r2: f64) -> bool {
+    let mut chunks = points.chunks_exact(4);
+    let near = |p: &DVec2| p.distance_squared(center) < r2;
+    chunks.any(|four| four.iter().fold(false, |any, p| any | near(p)))
+        || chunks.remainder().iter().any(near)
 }
 
 /// Whether a disc of radius `limits.clearance` moves `limits.clear_ahead` along `heading` from
@@ -385,7 +394,12 @@ impl<'a> Prediction<'a> {
         let max_accel = self.limits.speed_rate * dt;
         let mut position = self.pose.position;
         let mut heading = wrap_angle(self.pose.heading);
-        let mut dir = heading_vector(heading);
+        // The pose's heading is normally wrapped already, and its vector known.
+        let mut dir = if heading.to_bits() == self.pose.heading.to_bits() {
+            self.dir
+        } else {
+            heading_vector(heading)
+        };
         let mut speed = self.speed;
         let mut travelled = 0.0;
         self.track.clear();
@@ -736,6 +750,18 @@ mod tests {
             prediction.predict_for(command, distance);
             let expected = upto.map_or(&positions[..], |k| &positions[..=k]);
             proptest::prop_assert_eq!(bits(&prediction.track), bits(expected));
+        }
+
+        /// Four at a time or one by one, the same answer, whatever the count (remainders too).
+        #[test]
+        fn any_within_is_any(
+            points in proptest::collection::vec((-20.0..20.0f64, -20.0..20.0f64), 0..23),
+            x in -20.0..20.0f64, y in -20.0..20.0f64, r in 0.0..15.0f64,
+        ) {
+            let points: Vec<DVec2> = points.into_iter().map(|(x, y)| DVec2::new(x, y)).collect();
+            let center = DVec2::new(x, y);
+            let plain = points.iter().any(|p| p.distance_squared(center) < r * r);
+            proptest::prop_assert_eq!(any_within(&points, center, r * r), plain);
         }
     }
 }
