@@ -14,7 +14,7 @@ use crate::leader::most_open;
 use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
-use crate::separation::{Neighbour, TurnCheck, keep_apart};
+use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -409,11 +409,7 @@ impl Pilot for FollowerPilot {
         // Keep apart from the other vehicles, but never at the cost of obstacle clearance; near
         // an obstacle keep way on, so that the vehicle can still turn away.
         let near = self.params.follower_avoid_range + half_width;
-        let obstacle_near = self
-            .view
-            .points()
-            .iter()
-            .any(|p| p.distance_squared(pose.position) < near * near);
+        let obstacle_near = any_within(self.view.points(), pose.position, near * near);
         let floor = if behavior == BehaviorKind::AvoidObstacle || obstacle_near {
             self.params.avoid_min_speed
         } else {

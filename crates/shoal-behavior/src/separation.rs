@@ -305,9 +305,24 @@ impl TurnCheck {
     }
 }
 
+/// The least squared distance from `center` to any of `points` (infinity for none), with four
+/// running minima, which the compiler keeps in one vector register: the least of the same
+/// values, in any order, is the same.
+fn least_distance_squared(points: &[DVec2], center: DVec2) -> f64 {
+    let mut chunks = points.chunks_exact(4);
+    let mut least = [f64::INFINITY; 4];
+    for four in &mut chunks {
+        for (least, p) in least.iter_mut().zip(four) {
+            *least = least.min(p.distance_squared(center));
+        }
+    }
+    let rest = chunks.remainder().iter().map(|p| p.distance_squared(center));
+    least.into_iter().chain(rest).fold(f64::INFINITY, f64::min)
+}
+
 /// Whether any of `points` lies nearer than the root of `r2` to `center`. Four points at a time
 /// with no early exit among the four: straight-line code the compiler vectorises.
-fn any_within(points: &[DVec2], center: DVec2, r2: f64) -> bool {
+pub(crate) fn any_within(points: &[DVec2], center: DVec2, r2: f64) -> bool {
     let mut chunks = points.chunks_exact(4);
     let near = |p: &DVec2| p.distance_squared(center) < r2;
     chunks.any(|four| four.iter().fold(false, |any, p| any | near(p)))
@@ -324,16 +339,21 @@ fn corridor_clear(
 ) -> bool {
     let dir = heading_vector(heading);
     let w = limits.clearance;
-    obstacles.iter().all(|p| {
+    // Each point's tests in full, with `&` rather than `&&`, so that four points at a time run
+    // in straight lines the compiler vectorises.
+    let clear = |p: &DVec2| {
         let offset = *p - origin;
         let along = offset.dot(dir);
         let lateral = offset.perp_dot(dir).abs();
-        let beside = (0.0..=limits.clear_ahead).contains(&along) && lateral < w;
+        let beside = (0.0..=limits.clear_ahead).contains(&along) & (lateral < w);
         !beside
-            && offset.length_squared() >= w * w
-            && (along <= limits.clear_ahead
-                || (offset - dir * limits.clear_ahead).length_squared() >= w * w)
-    })
+            & (offset.length_squared() >= w * w)
+            & ((along <= limits.clear_ahead)
+                | ((offset - dir * limits.clear_ahead).length_squared() >= w * w))
+    };
+    let mut chunks = obstacles.chunks_exact(4);
+    chunks.all(|four| four.iter().fold(true, |all, p| all & clear(p)))
+        && chunks.remainder().iter().all(clear)
 }
 
 /// Time step of the predicted tracks, s.
@@ -538,12 +558,7 @@ impl<'a> Prediction<'a> {
             return total;
         }
         for position in &self.track {
-            let least = self
-                .candidates
-                .iter()
-                .map(|p| position.distance_squared(*p))
-                .fold(f64::INFINITY, f64::min)
-                .sqrt();
+            let least = least_distance_squared(&self.candidates, *position).sqrt();
             if least < clearance {
                 total += (clearance - least) * PREDICTION_STEP_S;
                 if total > bound {
@@ -750,6 +765,37 @@ mod tests {
             prediction.predict_for(command, distance);
             let expected = upto.map_or(&positions[..], |k| &positions[..=k]);
             proptest::prop_assert_eq!(bits(&prediction.track), bits(expected));
+        }
+
+        /// The corridor test four points at a time answers as the plain one, point by point.
+        #[test]
+        fn corridor_clear_is_every_point_clear(
+            points in proptest::collection::vec((-60.0..60.0f64, -60.0..60.0f64), 0..11),
+            heading in -3.2..3.2f64,
+        ) {
+            let points: Vec<DVec2> = points.into_iter().map(|(x, y)| DVec2::new(x, y)).collect();
+            let limits = limits();
+            let (dir, w) = (heading_vector(heading), limits.clearance);
+            let plain = points.iter().all(|p| {
+                let along = p.dot(dir);
+                let beside = (0.0..=limits.clear_ahead).contains(&along) && p.perp_dot(dir).abs() < w;
+                !beside
+                    && p.length_squared() >= w * w
+                    && (along <= limits.clear_ahead || (*p - dir * limits.clear_ahead).length_squared() >= w * w)
+            });
+            proptest::prop_assert_eq!(corridor_clear(DVec2::ZERO, heading, &limits, &points), plain);
+        }
+
+        /// Four running minima or one, the same least distance to the bit.
+        #[test]
+        fn least_distance_squared_is_the_plain_minimum(
+            points in proptest::collection::vec((-20.0..20.0f64, -20.0..20.0f64), 0..23),
+            x in -20.0..20.0f64, y in -20.0..20.0f64,
+        ) {
+            let points: Vec<DVec2> = points.into_iter().map(|(x, y)| DVec2::new(x, y)).collect();
+            let center = DVec2::new(x, y);
+            let plain = points.iter().map(|p| p.distance_squared(center)).fold(f64::INFINITY, f64::min);
+            proptest::prop_assert_eq!(least_distance_squared(&points, center).to_bits(), plain.to_bits());
         }
 
         /// Four at a time or one by one, the same answer, whatever the count (remainders too).
