@@ -316,7 +316,10 @@ fn least_distance_squared(points: &[DVec2], center: DVec2) -> f64 {
             *least = least.min(p.distance_squared(center));
         }
     }
-    let rest = chunks.remainder().iter().map(|p| p.distance_squared(center));
+    let rest = chunks
+        .remainder()
+        .iter()
+        .map(|p| p.distance_squared(center));
     least.into_iter().chain(rest).fold(f64::INFINITY, f64::min)
 }
 

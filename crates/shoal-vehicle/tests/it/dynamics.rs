@@ -197,11 +197,8 @@ fn the_heading_vector_is_the_headings_unit_vector() {
                 .to_array()
                 .map(f64::to_bits)
     };
-    let mut auv = Fossen3Dof::remus100(VehicleState::cruising(
-        Pose::new(DVec2::ZERO, 7.0),
-        1.5,
-    ))
-    .unwrap();
+    let mut auv =
+        Fossen3Dof::remus100(VehicleState::cruising(Pose::new(DVec2::ZERO, 7.0), 1.5)).unwrap();
     assert!(exact(&auv));
     let mut st = *auv.state();
     st.pose.heading = -4.0;
