@@ -94,9 +94,9 @@ pub(crate) fn rk4<const N: usize>(
 
 /// [`rk4`] for the first `lanes` of several independent systems, `f(i, x, first)` being system
 /// `i`'s derivative at `x` (`first` when `x` is the step's starting state), taken stage by stage
-/// across them. Each system gets the same arithmetic as from
-/// [`rk4`], so the same result to the bit; but their chains of operations are independent, so
-/// the processor works on several at once instead of waiting on one chain's latencies.
+/// across them. Each system gets the same arithmetic as from [`rk4`], so the same result to the
+/// bit; but their chains of operations are independent, so the processor works on several at
+/// once instead of waiting on one chain's latencies.
 #[inline]
 pub(crate) fn rk4_lanes<const N: usize, const L: usize>(
     xs: &mut [[f64; N]; L],
