@@ -68,14 +68,12 @@ impl ActuatorLimits {
         }
     }
 
-    /// Clamps an integrated actuator state back inside the limits (RK4 can overshoot by
-    /// rounding).
+    /// Clamps an integrated actuator state, held in place in a state vector, back inside the
+    /// limits (RK4 can overshoot by rounding).
     #[inline]
-    pub(crate) fn clamp(&self, actual: ActuatorState) -> ActuatorState {
-        ActuatorState {
-            throttle: saturate(actual.throttle, 1.0),
-            rudder: saturate(actual.rudder, self.rudder_max),
-        }
+    pub(crate) fn clamp_in_place(&self, rudder: &mut f64, throttle: &mut f64) {
+        *throttle = saturate(*throttle, 1.0);
+        *rudder = saturate(*rudder, self.rudder_max);
     }
 }
 

@@ -540,12 +540,8 @@ impl Fossen3Dof {
             );
             for ((vehicle, x), sc) in chunk[..lanes].iter().zip(&mut xs).zip(&mut sin_cos) {
                 x[5] = wrap_angle(x[5]);
-                let act = vehicle.params.actuators.clamp(ActuatorState {
-                    rudder: x[6],
-                    throttle: x[7],
-                });
-                x[6] = act.rudder;
-                x[7] = act.throttle;
+                let [.., rudder, throttle] = &mut *x;
+                vehicle.params.actuators.clamp_in_place(rudder, throttle);
                 *sc = x[5].sin_cos();
             }
         }

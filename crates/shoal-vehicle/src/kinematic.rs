@@ -182,12 +182,8 @@ impl Vehicle for Kinematic {
         for _ in 0..count {
             x = rk4(&x, h, |x| self.derivative(x, &cmd, current));
             x[4] = wrap_angle(x[4]);
-            let act = self.params.actuators.clamp(ActuatorState {
-                rudder: x[5],
-                throttle: x[6],
-            });
-            x[5] = act.rudder;
-            x[6] = act.throttle;
+            let [.., rudder, throttle] = &mut x;
+            self.params.actuators.clamp_in_place(rudder, throttle);
         }
         self.speed_through_water = x[0];
         let heading = x[4];
