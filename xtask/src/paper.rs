@@ -770,19 +770,24 @@ fn timing_md(results: &Results) -> String {
         .iter()
         .map(|r| {
             let n = r.vehicles.len().max(1) as f64;
-            let mean = r.vehicles.iter().map(|v| v.mean_decision_us).sum::<f64>() / n;
+            let mean = r
+                .vehicles
+                .iter()
+                .map(|v| v.mean_decision_us.unwrap_or(f64::NAN))
+                .sum::<f64>()
+                / n;
             let slowest = r
                 .vehicles
                 .iter()
-                .map(|v| v.max_decision_us)
+                .map(|v| v.max_decision_us.unwrap_or(f64::NAN))
                 .fold(0.0, f64::max);
             vec![
                 r.scenario.clone(),
                 r.algorithm.clone(),
                 num(mean, 1),
                 num(slowest, 0),
-                num(r.wall_time_s, 3),
-                num(r.real_time_factor, 0),
+                opt(r.wall_time_s, 3),
+                opt(r.real_time_factor, 0),
             ]
         })
         .collect();

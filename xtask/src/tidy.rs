@@ -28,9 +28,15 @@ pub(crate) const LAYERS: &[(&str, &[&str])] = &[
         ],
     ),
     ("shoal-report", &["shoal-sim", "shoal-geom"]),
+    ("shoal-sweep", &["shoal-sim"]),
     (
         "shoal-cli",
-        &["shoal-report", "shoal-sim", "shoal-baselines"],
+        &[
+            "shoal-report",
+            "shoal-sweep",
+            "shoal-sim",
+            "shoal-baselines",
+        ],
     ),
 ];
 

@@ -3,16 +3,16 @@
 //! parameters come from the scenario's `baselines` table (`apf: (k_rep: 3000.0)`), on top of the
 //! documented defaults, and are validated like the rest.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use shoal_baselines::{
     ApfFormationPilot, ApfParams, ApfPilot, RrtConfig, RrtParams, RrtPilot, RrtTracking,
     SingleSetup, SplitPilot,
 };
-use shoal_sim::Scenario;
 use shoal_sim::shoal_behavior::{FollowerSetup, LeaderSetup, Pilot};
+use shoal_sim::{Algorithms, Built, Scenario};
 
 /// Every selectable algorithm and what it is.
-pub(crate) const ALGORITHMS: &[(&str, &str)] = &[
+pub const ALGORITHMS: &[(&str, &str)] = &[
     (
         "proposed",
         "leader-follower + behaviour selection with the sonar-sector planner (the paper's method)",
@@ -32,7 +32,7 @@ pub(crate) const ALGORITHMS: &[(&str, &str)] = &[
 ];
 
 /// The scenario's overrides of the APF parameters (every field optional).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 struct RawApf {
     cruise_speed: f64,
@@ -111,7 +111,7 @@ impl From<RawApf> for ApfParams {
 
 /// The scenario's overrides of the RRT parameters (every field optional; without a `seed` the
 /// scenario's seed is used).
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 struct RawRrt {
     seed: u64,
@@ -226,8 +226,96 @@ fn single_vehicle(scenario: &Scenario, algorithm: &str) -> Result<(), String> {
     }
 }
 
+/// The algorithms shoal ships: the proposed method and the paper's baselines.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Builtin;
+
+impl Algorithms for Builtin {
+    fn list(&self) -> Vec<(String, String)> {
+        ALGORITHMS
+            .iter()
+            .map(|(n, w)| (n.to_string(), w.to_string()))
+            .collect()
+    }
+
+    fn build(&self, name: &str, scenario: &Scenario) -> Result<Built, String> {
+        build(name, scenario)
+    }
+
+    fn check(&self, name: &str, scenario: &Scenario) -> Result<(), String> {
+        check(name, scenario)
+    }
+}
+
+fn json(value: &impl Serialize) -> serde_json::Value {
+    serde_json::to_value(value).unwrap_or(serde_json::Value::Null)
+}
+
+/// Whether the scenario's `baselines.rrt` table names a seed.
+fn rrt_seed_given(scenario: &Scenario) -> bool {
+    matches!(scenario.raw.baselines.get("rrt"), Some(ron::Value::Map(m))
+        if m.iter().any(|(k, _)| matches!(k, ron::Value::String(s) if s == "seed")))
+}
+
+/// Checks `algorithm`'s parameters in the scenario's `baselines` table (and the behaviour
+/// parameters the proposed method and formation-split use) without regard to the group size.
+fn check(algorithm: &str, scenario: &Scenario) -> Result<(), String> {
+    let named =
+        |e: &dyn std::fmt::Display| format!("{}: baselines.{algorithm}: {e}", scenario.name);
+    let single = SingleSetup {
+        id: 0,
+        goal: scenario.goal,
+    };
+    match algorithm {
+        "proposed" | "split" => build(algorithm, scenario).map(|_| ()),
+        "apf" => {
+            let params: ApfParams = overrides::<RawApf>(scenario, "apf")?.into();
+            ApfPilot::new(single, params).map_err(|e| named(&e))?;
+            Ok(())
+        }
+        "rrt" => {
+            let (params, tracking) =
+                overrides::<RawRrt>(scenario, "rrt")?.into_params(scenario.seed);
+            RrtPilot::with_tracking(single, params, tracking).map_err(|e| named(&e))?;
+            Ok(())
+        }
+        other => Err(unknown(other)),
+    }
+}
+
+fn unknown(name: &str) -> String {
+    format!(
+        "unknown algorithm `{name}`; choose one of: {}",
+        ALGORITHMS
+            .iter()
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// The pilots of `algorithm` for `scenario`, leader first, and the parameters they run with.
+fn build(algorithm: &str, scenario: &Scenario) -> Result<Built, String> {
+    let parameters = match algorithm {
+        "proposed" | "split" => json(&scenario.raw.behavior),
+        "apf" => json(&overrides::<RawApf>(scenario, "apf")?),
+        "rrt" => {
+            let mut raw = overrides::<RawRrt>(scenario, "rrt")?;
+            if !rrt_seed_given(scenario) {
+                raw.seed = scenario.seed;
+            }
+            json(&raw)
+        }
+        _ => serde_json::Value::Null,
+    };
+    Ok(Built {
+        pilots: pilots(algorithm, scenario)?,
+        parameters,
+    })
+}
+
 /// The pilots of `algorithm` for `scenario`, leader first.
-pub(crate) fn pilots(algorithm: &str, scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, String> {
+fn pilots(algorithm: &str, scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, String> {
     let named = |e: &dyn std::fmt::Display| format!("{}: {algorithm}: {e}", scenario.name);
     let followers = || {
         scenario.vehicles.iter().filter_map(|v| {
@@ -265,9 +353,11 @@ pub(crate) fn pilots(algorithm: &str, scenario: &Scenario) -> Result<Vec<Box<dyn
             single_vehicle(scenario, algorithm)?;
             let raw = overrides::<RawRrt>(scenario, "rrt")?;
             // The run's seed unless the table names one.
-            let seed_given = matches!(scenario.raw.baselines.get("rrt"), Some(ron::Value::Map(m))
-                if m.iter().any(|(k, _)| matches!(k, ron::Value::String(s) if s == "seed")));
-            let seed = if seed_given { raw.seed } else { scenario.seed };
+            let seed = if rrt_seed_given(scenario) {
+                raw.seed
+            } else {
+                scenario.seed
+            };
             let (params, tracking) = raw.into_params(seed);
             let setup = SingleSetup {
                 id: 0,
@@ -289,13 +379,6 @@ pub(crate) fn pilots(algorithm: &str, scenario: &Scenario) -> Result<Vec<Box<dyn
             }
             Ok(pilots)
         }
-        other => Err(format!(
-            "unknown algorithm `{other}`; choose one of: {}",
-            ALGORITHMS
-                .iter()
-                .map(|(n, _)| *n)
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
+        other => Err(unknown(other)),
     }
 }

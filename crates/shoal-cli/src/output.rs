@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use shoal_sim::{Metrics, Recording};
 
 /// Writes `contents` to `path` atomically (write a sibling temporary file, then rename).
-pub(crate) fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -33,7 +33,7 @@ pub(crate) fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
 }
 
 /// `trajectory.csv`: one row per vehicle per recorded frame.
-pub(crate) fn trajectory_csv(recording: &Recording) -> Result<Vec<u8>, String> {
+pub fn trajectory_csv(recording: &Recording) -> Result<Vec<u8>, String> {
     let mut writer = csv::Writer::from_writer(Vec::new());
     let header = [
         "t",
@@ -84,7 +84,7 @@ pub(crate) fn trajectory_csv(recording: &Recording) -> Result<Vec<u8>, String> {
 }
 
 /// `metrics.json`, pretty-printed.
-pub(crate) fn metrics_json(metrics: &Metrics) -> Result<Vec<u8>, String> {
+pub fn metrics_json(metrics: &Metrics) -> Result<Vec<u8>, String> {
     let mut text = serde_json::to_vec_pretty(metrics).map_err(|e| e.to_string())?;
     text.push(b'\n');
     Ok(text)

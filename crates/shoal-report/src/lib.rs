@@ -9,10 +9,12 @@ mod deviation;
 mod draw;
 mod num;
 mod scene;
+mod stats_plot;
 mod style;
 mod table;
 mod view;
 
 pub use deviation::{DeviationOptions, deviation_svg};
 pub use scene::{SceneOptions, comparison_svg, scene_svg};
+pub use stats_plot::{CdfSeries, IntervalSeries, cdf_plot_svg, interval_plot_svg};
 pub use table::{comparison_markdown, summary_table};

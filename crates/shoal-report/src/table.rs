@@ -105,8 +105,8 @@ pub fn summary_table(metrics: &Metrics) -> String {
         ("outcome", outcome),
         ("collisions", metrics.collisions.to_string()),
         ("sim time", with_unit(fixed(metrics.sim_time_s, 1), "s")),
-        ("wall time", with_unit(fixed(metrics.wall_time_s, 3), "s")),
-        ("real-time factor", fixed(metrics.real_time_factor, 1)),
+        ("wall time", with_unit(opt(metrics.wall_time_s, 3), "s")),
+        ("real-time factor", opt(metrics.real_time_factor, 1)),
         (
             "min obstacle clearance",
             with_unit(fixed(metrics.min_obstacle_clearance_m, 2), "m"),
@@ -138,7 +138,7 @@ pub fn summary_table(metrics: &Metrics) -> String {
                 fixed(v.path_length_m, 2),
                 fixed(v.heading_change_deg, 1),
                 fixed(v.min_obstacle_clearance_m, 2),
-                fixed(v.mean_decision_us, 1),
+                opt(v.mean_decision_us, 1),
             ]
         })
         .collect();
@@ -192,7 +192,7 @@ fn single_row(m: &Metrics) -> Vec<String> {
         m.algorithm.clone(),
         m.outcome.clone(),
         fixed(m.min_obstacle_clearance_m, 2),
-        opt(v.map(|v| v.mean_decision_us), 1),
+        opt(v.and_then(|v| v.mean_decision_us), 1),
         opt(v.map(|v| v.path_length_m), 2),
         opt(v.map(|v| v.heading_change_deg), 1),
     ]

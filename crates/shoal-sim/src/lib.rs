@@ -3,6 +3,7 @@
 //! [`shoal_behavior::Pilot`] seam, never a concrete baseline: whoever builds a run hands it the
 //! pilots. It may read files and the clock (it is the harness); nothing below it does.
 
+pub mod algorithm;
 pub mod comms;
 pub mod metrics;
 pub mod record;
@@ -12,9 +13,12 @@ pub mod sim;
 pub use shoal_behavior;
 pub use shoal_geom;
 
-pub use metrics::{Metrics, SwitchRecord, VehicleMetrics};
+pub use algorithm::{Algorithms, Built};
+pub use metrics::{Metrics, Provenance, SwitchRecord, VehicleMetrics};
 pub use record::{FormationSwitch, Frame, Recorder, Recording, VehicleTrack};
-pub use scenario::{Role, Scenario, ScenarioError, VehicleModel, VehicleSpec};
+pub use scenario::{
+    Override, OverrideError, Role, Scenario, ScenarioError, VehicleModel, VehicleSpec,
+};
 pub use sim::{Contact, Observer, Outcome, SimError, Simulation, Tick, VehicleSample};
 
 use shoal_behavior::{

@@ -39,10 +39,13 @@ pub struct VehicleMetrics {
     pub heading_change_total_deg: f64,
     /// Smallest ground-truth clearance to an obstacle, m.
     pub min_obstacle_clearance_m: f64,
-    /// Mean wall-clock time of a decision, microseconds (not deterministic).
-    pub mean_decision_us: f64,
-    /// Slowest decision, microseconds (not deterministic).
-    pub max_decision_us: f64,
+    /// Mean wall-clock time of a decision, microseconds (not deterministic; left out when the
+    /// run's timing is).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_decision_us: Option<f64>,
+    /// Slowest decision, microseconds (not deterministic; left out when the run's timing is).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_decision_us: Option<f64>,
     /// Time spent in each behaviour, s.
     pub behavior_time_s: BTreeMap<String, f64>,
 }
@@ -62,12 +65,16 @@ pub struct Metrics {
     pub outcome_detail: String,
     /// Contacts with obstacles or vehicles (the run stops at the first).
     pub collisions: u32,
+    /// What the collision was with: `obstacle` or `vehicle` (null without one).
+    pub collision_with: Option<String>,
     /// Simulated time, s.
     pub sim_time_s: f64,
-    /// Wall-clock time of the run, s (not deterministic).
-    pub wall_time_s: f64,
-    /// Simulated seconds per wall-clock second (not deterministic).
-    pub real_time_factor: f64,
+    /// Wall-clock time of the run, s (not deterministic; left out with `--no-timing`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_time_s: Option<f64>,
+    /// Simulated seconds per wall-clock second (not deterministic; left out with the wall time).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub real_time_factor: Option<f64>,
     /// Smallest clearance of any vehicle, m.
     pub min_obstacle_clearance_m: f64,
     /// Smallest distance between two vehicles, m.
@@ -78,6 +85,11 @@ pub struct Metrics {
     pub mean_formation_deviation_m: Option<f64>,
     /// Formation deviation at the end, m.
     pub final_formation_deviation_m: Option<f64>,
+    /// Largest formation deviation, m.
+    pub peak_formation_deviation_m: Option<f64>,
+    /// Time with the formation deviation at or above the recovery threshold, s (null for one
+    /// vehicle).
+    pub time_deviation_at_threshold_s: Option<f64>,
     /// Recovery time after the last avoidance episode, s (null without one, or if the
     /// formation had not recovered by the end).
     pub formation_recovery_time_s: Option<f64>,
@@ -87,6 +99,36 @@ pub struct Metrics {
     pub formation_switches: Vec<SwitchRecord>,
     /// Per-vehicle figures.
     pub vehicles: Vec<VehicleMetrics>,
+    /// What produced these figures, so that the run can be made again.
+    pub provenance: Provenance,
+}
+
+/// Where a run's figures came from: with these, `shoal run` makes the same run again.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Provenance {
+    /// The version of shoal that ran it.
+    pub shoal_version: String,
+    /// The scenario file as it was named.
+    pub scenario_file: String,
+    /// `sha256:` of the effective scenario's canonical RON (file, overrides and seed).
+    pub scenario_hash: String,
+    /// The `--set` overrides, in order (`--seed` appears as `seed=N`).
+    pub overrides: Vec<String>,
+    /// The algorithm's effective parameters (defaults included), as the algorithm reports them.
+    pub parameters: serde_json::Value,
+}
+
+impl Provenance {
+    /// The provenance of a run of `scenario` whose algorithm reported `parameters`.
+    pub fn new(scenario: &Scenario, parameters: serde_json::Value) -> Self {
+        Self {
+            shoal_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario_file: scenario.origin.clone(),
+            scenario_hash: scenario.hash(),
+            overrides: scenario.overrides.iter().map(|o| o.to_string()).collect(),
+            parameters,
+        }
+    }
 }
 
 fn kind_name(kind: shoal_behavior::formation::FormationKind) -> String {
@@ -94,13 +136,16 @@ fn kind_name(kind: shoal_behavior::formation::FormationKind) -> String {
 }
 
 impl Metrics {
-    /// The metrics of a finished run. `wall_time_s` is measured by whoever ran it.
+    /// The metrics of a finished run. `wall_time_s` is measured by whoever ran it; without it
+    /// every wall-clock figure is left out, so that the figures are the same on every machine.
+    /// The provenance's parameters are null until the caller sets them.
     pub fn new(
         scenario: &Scenario,
         algorithm: &str,
         recording: &Recording,
-        wall_time_s: f64,
+        wall_time_s: Option<f64>,
     ) -> Self {
+        let timed = wall_time_s.is_some();
         let outcome = recording.outcome.unwrap_or(Outcome::Timeout {
             time_s: scenario.duration_s,
         });
@@ -153,12 +198,14 @@ impl Metrics {
                 heading_change_deg: t.heading_change_avoiding_rad.to_degrees(),
                 heading_change_total_deg: t.heading_change_rad.to_degrees(),
                 min_obstacle_clearance_m: t.min_clearance_m,
-                mean_decision_us: if t.decisions > 0 {
-                    t.decide_ns_total as f64 / t.decisions as f64 / 1e3
-                } else {
-                    0.0
-                },
-                max_decision_us: t.decide_ns_max as f64 / 1e3,
+                mean_decision_us: timed.then(|| {
+                    if t.decisions > 0 {
+                        t.decide_ns_total as f64 / t.decisions as f64 / 1e3
+                    } else {
+                        0.0
+                    }
+                }),
+                max_decision_us: timed.then(|| t.decide_ns_max as f64 / 1e3),
                 behavior_time_s: BEHAVIORS
                     .iter()
                     .zip(t.behavior_time_s)
@@ -174,13 +221,19 @@ impl Metrics {
             outcome: outcome.name().to_string(),
             outcome_detail: detail,
             collisions: u32::from(matches!(outcome, Outcome::Collision { .. })),
+            collision_with: match outcome {
+                Outcome::Collision { with, .. } => Some(
+                    match with {
+                        Contact::Obstacle(_) => "obstacle",
+                        Contact::Vehicle(_) => "vehicle",
+                    }
+                    .to_string(),
+                ),
+                _ => None,
+            },
             sim_time_s,
             wall_time_s,
-            real_time_factor: if wall_time_s > 0.0 {
-                sim_time_s / wall_time_s
-            } else {
-                0.0
-            },
+            real_time_factor: wall_time_s.map(|w| if w > 0.0 { sim_time_s / w } else { 0.0 }),
             min_obstacle_clearance_m: vehicles
                 .iter()
                 .map(|v| v.min_obstacle_clearance_m)
@@ -189,6 +242,10 @@ impl Metrics {
             max_inter_vehicle_distance_m: recording.max_inter_vehicle_m,
             mean_formation_deviation_m: recording.mean_delta_m,
             final_formation_deviation_m: recording.final_delta_m,
+            peak_formation_deviation_m: recording.peak_delta_m,
+            time_deviation_at_threshold_s: recording
+                .mean_delta_m
+                .map(|_| recording.time_delta_at_threshold_s),
             formation_recovery_time_s: if recording.recovery_pending {
                 None
             } else {
@@ -205,6 +262,7 @@ impl Metrics {
                 })
                 .collect(),
             vehicles,
+            provenance: Provenance::new(scenario, serde_json::Value::Null),
         }
     }
 }

@@ -89,6 +89,11 @@ pub struct Recording {
     pub mean_delta_m: Option<f64>,
     /// Delta at the last recorded frame, m.
     pub final_delta_m: Option<f64>,
+    /// Largest delta over the recorded frames, m.
+    pub peak_delta_m: Option<f64>,
+    /// Time during which delta was at or above the scenario's recovery threshold, s (counted
+    /// from each recorded frame to the next).
+    pub time_delta_at_threshold_s: f64,
     /// How the run ended.
     pub outcome: Option<Outcome>,
 }
@@ -104,6 +109,10 @@ pub struct Recorder<'s> {
     delta_sum: f64,
     delta_count: usize,
     positions: Vec<DVec2>,
+    /// The latest recorded frame's time and delta.
+    last_delta: Option<(f64, f64)>,
+    /// Whether frames are kept (not for runs that only need their metrics).
+    keep_frames: bool,
 }
 
 impl<'s> Recorder<'s> {
@@ -128,6 +137,8 @@ impl<'s> Recorder<'s> {
                 recovery_pending: false,
                 mean_delta_m: None,
                 final_delta_m: None,
+                peak_delta_m: None,
+                time_delta_at_threshold_s: 0.0,
                 outcome: None,
             },
             last: Vec::new(),
@@ -136,6 +147,17 @@ impl<'s> Recorder<'s> {
             delta_sum: 0.0,
             delta_count: 0,
             positions: Vec::new(),
+            last_delta: None,
+            keep_frames: true,
+        }
+    }
+
+    /// A recorder that keeps the running figures but no frames: what a run needs for its
+    /// metrics alone (a sweep), in memory that does not grow with the duration.
+    pub fn without_frames(scenario: &'s Scenario) -> Self {
+        Self {
+            keep_frames: false,
+            ..Self::new(scenario)
         }
     }
 
@@ -206,6 +228,13 @@ impl Observer for Recorder<'_> {
                 None
             };
             if let Some(d) = delta {
+                if let Some((t0, d0)) = self.last_delta
+                    && d0 >= self.scenario.recovery_threshold
+                {
+                    r.time_delta_at_threshold_s += tick.time_s - t0;
+                }
+                self.last_delta = Some((tick.time_s, d));
+                r.peak_delta_m = Some(r.peak_delta_m.map_or(d, |p| p.max(d)));
                 self.delta_sum += d;
                 self.delta_count += 1;
                 r.mean_delta_m = Some(self.delta_sum / self.delta_count as f64);
@@ -216,12 +245,14 @@ impl Observer for Recorder<'_> {
                 }
                 r.recovery_pending = self.recovery.pending().is_some();
             }
-            r.frames.push(Frame {
-                time_s: tick.time_s,
-                vehicles: tick.vehicles.to_vec(),
-                formation,
-                delta,
-            });
+            if self.keep_frames {
+                r.frames.push(Frame {
+                    time_s: tick.time_s,
+                    vehicles: tick.vehicles.to_vec(),
+                    formation,
+                    delta,
+                });
+            }
         }
         self.last.clear();
         self.last.extend_from_slice(tick.vehicles);

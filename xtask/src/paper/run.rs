@@ -32,10 +32,12 @@ pub(crate) struct Vehicle {
     pub(crate) heading_change_total_deg: f64,
     #[serde(deserialize_with = "infinite_if_null")]
     pub(crate) min_obstacle_clearance_m: f64,
-    /// Wall clock: not deterministic, kept out of results.md.
-    pub(crate) mean_decision_us: f64,
-    /// Wall clock: not deterministic, kept out of results.md.
-    pub(crate) max_decision_us: f64,
+    /// Wall clock: not deterministic, kept out of results.md (absent with `--no-timing`).
+    #[serde(default)]
+    pub(crate) mean_decision_us: Option<f64>,
+    /// Wall clock: not deterministic, kept out of results.md (absent with `--no-timing`).
+    #[serde(default)]
+    pub(crate) max_decision_us: Option<f64>,
     pub(crate) behavior_time_s: BTreeMap<String, f64>,
 }
 
@@ -67,10 +69,12 @@ pub(crate) struct Run {
     pub(crate) outcome_detail: String,
     pub(crate) collisions: u32,
     pub(crate) sim_time_s: f64,
-    /// Wall clock: not deterministic, kept out of results.md.
-    pub(crate) wall_time_s: f64,
-    /// Wall clock: not deterministic, kept out of results.md.
-    pub(crate) real_time_factor: f64,
+    /// Wall clock: not deterministic, kept out of results.md (absent with `--no-timing`).
+    #[serde(default)]
+    pub(crate) wall_time_s: Option<f64>,
+    /// Wall clock: not deterministic, kept out of results.md (absent with `--no-timing`).
+    #[serde(default)]
+    pub(crate) real_time_factor: Option<f64>,
     #[serde(deserialize_with = "infinite_if_null")]
     pub(crate) min_obstacle_clearance_m: f64,
     pub(crate) min_inter_vehicle_distance_m: Option<f64>,

@@ -571,8 +571,8 @@ mod tests {
             heading_change_deg,
             heading_change_total_deg: heading_change_deg,
             min_obstacle_clearance_m: 12.0,
-            mean_decision_us: 1.0,
-            max_decision_us: 2.0,
+            mean_decision_us: Some(1.0),
+            max_decision_us: Some(2.0),
             behavior_time_s: BTreeMap::new(),
         }
     }
@@ -587,8 +587,8 @@ mod tests {
             outcome_detail: String::new(),
             collisions: 0,
             sim_time_s: 100.0,
-            wall_time_s: 0.1,
-            real_time_factor: 1000.0,
+            wall_time_s: Some(0.1),
+            real_time_factor: Some(1000.0),
             min_obstacle_clearance_m: 12.0,
             min_inter_vehicle_distance_m: None,
             max_inter_vehicle_distance_m: None,

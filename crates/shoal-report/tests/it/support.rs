@@ -45,7 +45,7 @@ fn simulate(ron: &str) -> Run {
     let scenario = Scenario::from_ron(ron, "<test>").expect("fixture scenario is valid");
     let pilots = shoal_sim::proposed_pilots(&scenario).expect("pilots");
     let recording = shoal_sim::run(&scenario, pilots).expect("run");
-    let metrics = Metrics::new(&scenario, "proposed", &recording, 0.5);
+    let metrics = Metrics::new(&scenario, "proposed", &recording, Some(0.5));
     Run {
         scenario,
         recording,

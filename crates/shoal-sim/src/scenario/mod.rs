@@ -2,6 +2,7 @@
 //! every field is known to be usable (two stages, like ripgrep's flags). Every error names the
 //! file, the line and column where RON gives one, the field, the value and the reason.
 
+pub mod overrides;
 pub mod raw;
 
 use std::fmt::Display;
@@ -17,7 +18,12 @@ use shoal_geom::{
 };
 use shoal_vehicle::{Current, Fossen3DofParams, GaussMarkov, Hull, KinematicParams, TimeStep};
 
+pub use overrides::{Override, OverrideError};
 use raw::{RawCurrent, RawFormation, RawObstacle, RawRole, RawScenario};
+
+/// The largest scenario file read, bytes: far beyond any hand-written or generated scene, and
+/// small enough that reading it cannot exhaust memory.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
 /// Why a scenario could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -41,6 +47,14 @@ pub enum ScenarioError {
         column: usize,
         /// What RON said.
         message: String,
+    },
+    /// A `--set PATH=VALUE` could not be applied.
+    #[error("{origin}: {error}")]
+    Override {
+        /// The file.
+        origin: String,
+        /// Which override and why.
+        error: OverrideError,
     },
     /// A value is out of its range or inconsistent with another.
     #[error("{origin}: {field} = {value}: {reason}")]
@@ -168,8 +182,13 @@ pub struct Scenario {
     pub current: Current,
     /// A vehicle trapped (or stuck) this long ends the run, s.
     pub trapped_after_s: f64,
-    /// The file as written, for tools that need a field the domain type does not carry.
+    /// The file as written, with the overrides applied: for tools that need a field the domain
+    /// type does not carry, and for the scenario's hash.
     pub raw: RawScenario,
+    /// Where the scenario came from (a path, or `<memory>`).
+    pub origin: String,
+    /// The `--set` overrides applied to the file, in order (the run's `--seed` last).
+    pub overrides: Vec<Override>,
 }
 
 struct Checker<'a> {
@@ -257,23 +276,141 @@ impl Checker<'_> {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            origin: origin.clone(),
-            source,
-        })?;
-        Self::from_ron(&text, &origin)
+        Self::load_with(path, &[])
     }
 
-    /// Parses and validates RON text; `origin` names it in errors (a path, or `<memory>`).
-    pub fn from_ron(text: &str, origin: &str) -> Result<Self, ScenarioError> {
-        let raw: RawScenario = ron::from_str(text).map_err(|e| ScenarioError::Parse {
+    /// Reads a scenario file, applies `overrides` in order, and validates the result.
+    pub fn load_with(path: &Path, overrides: &[Override]) -> Result<Self, ScenarioError> {
+        let origin = path.display().to_string();
+        let raw = Self::read_raw(path)?;
+        Self::from_raw_with(raw, &origin, overrides)
+    }
+
+    /// Reads and parses a scenario file without validating it (at most [`MAX_FILE_BYTES`]).
+    pub fn read_raw(path: &Path) -> Result<RawScenario, ScenarioError> {
+        use std::io::Read as _;
+        let origin = path.display().to_string();
+        let io = |source| ScenarioError::Io {
+            origin: origin.clone(),
+            source,
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let mut bytes = Vec::new();
+        file.take(MAX_FILE_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(ScenarioError::Invalid {
+                origin,
+                field: "(file)".to_string(),
+                value: format!("more than {MAX_FILE_BYTES} bytes"),
+                reason: "a scenario file is at most 16 MiB".to_string(),
+            });
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let offset = e.utf8_error().valid_up_to();
+            ScenarioError::Invalid {
+                origin: origin.clone(),
+                field: "(file)".to_string(),
+                value: format!("byte {offset}"),
+                reason: "the file is not UTF-8 text".to_string(),
+            }
+        })?;
+        Self::parse(&text, &origin)
+    }
+
+    /// Parses RON text into the file's types; `origin` names it in errors.
+    pub fn parse(text: &str, origin: &str) -> Result<RawScenario, ScenarioError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        ron::from_str(text).map_err(|e| ScenarioError::Parse {
             origin: origin.to_string(),
             line: e.span.start.line,
             column: e.span.start.col,
             message: e.code.to_string(),
-        })?;
-        Self::validate(raw, origin)
+        })
+    }
+
+    /// Parses and validates RON text; `origin` names it in errors (a path, or `<memory>`).
+    pub fn from_ron(text: &str, origin: &str) -> Result<Self, ScenarioError> {
+        Self::from_ron_with(text, origin, &[])
+    }
+
+    /// Parses RON text, applies `overrides` in order and validates the result.
+    pub fn from_ron_with(
+        text: &str,
+        origin: &str,
+        overrides: &[Override],
+    ) -> Result<Self, ScenarioError> {
+        Self::from_raw_with(Self::parse(text, origin)?, origin, overrides)
+    }
+
+    /// Applies `overrides` in order to a parsed file and validates the result.
+    pub fn from_raw_with(
+        raw: RawScenario,
+        origin: &str,
+        overrides: &[Override],
+    ) -> Result<Self, ScenarioError> {
+        let raw =
+            overrides::apply_all(raw, overrides).map_err(|error| ScenarioError::Override {
+                origin: origin.to_string(),
+                error,
+            })?;
+        let mut scenario = if overrides.is_empty() {
+            Self::validate(raw, origin)?
+        } else {
+            let list: Vec<String> = overrides.iter().map(Override::to_string).collect();
+            let mut s = Self::validate(raw, &format!("{origin} (with --set {})", list.join(" ")))?;
+            s.origin = origin.to_string();
+            s
+        };
+        scenario.overrides = overrides.to_vec();
+        Ok(scenario)
+    }
+
+    /// The canonical RON of the effective scenario (the file with its overrides, every default
+    /// written out): what the run used, in a form `shoal run` reads back.
+    pub fn canonical_ron(&self) -> String {
+        overrides::canonical_ron(&self.raw)
+    }
+
+    /// `sha256:<hex>` of [`Scenario::canonical_ron`]: two runs with the same hash, algorithm and
+    /// parameters ran the same scenario.
+    pub fn hash(&self) -> String {
+        use sha2::Digest as _;
+        let digest = sha2::Sha256::digest(self.canonical_ron().as_bytes());
+        let mut hex = String::with_capacity(7 + 64);
+        hex.push_str("sha256:");
+        for b in digest.iter() {
+            use std::fmt::Write as _;
+            let _ = write!(hex, "{b:02x}");
+        }
+        hex
+    }
+
+    /// What the run's seed drives in this scenario (empty when nothing draws from it: then
+    /// `--seed` changes nothing, unless the algorithm itself is randomised, like RRT).
+    pub fn seeded_parts(&self) -> Vec<&'static str> {
+        let n = self.sonar.noise;
+        let mut parts = Vec::new();
+        if n.range_sigma > 0.0 || n.dropout_probability > 0.0 || n.clutter_probability > 0.0 {
+            parts.push("sonar noise");
+        }
+        if self.comms.loss_probability > 0.0 && self.vehicles.len() > 1 {
+            parts.push("comms loss");
+        }
+        if matches!(self.raw.current, RawCurrent::GaussMarkov { .. }) {
+            parts.push("the current's variation");
+        }
+        if self
+            .raw
+            .world
+            .field
+            .as_ref()
+            .is_some_and(|f| f.seed_from_run)
+        {
+            parts.push("world.field");
+        }
+        parts
     }
 
     /// Validates a parsed file.
@@ -432,7 +569,13 @@ impl Scenario {
                 .map(|v| v.start.position)
                 .chain([goal])
                 .collect();
-            obstacles.extend(generate_field(&c, field, &keep_clear, &obstacles)?);
+            obstacles.extend(generate_field(
+                &c,
+                field,
+                raw.seed,
+                &keep_clear,
+                &obstacles,
+            )?);
         }
         let world = World::new(obstacles);
 
@@ -520,11 +663,16 @@ impl Scenario {
             separation_horizon_s: b.separation_horizon_s,
         }
         .validate()
-        .map_err(|e| match &e {
-            shoal_behavior::BehaviorError::Parameter { field, value, .. } => {
-                c.invalid(format!("behavior.{field}"), value, e.to_string())
+        .map_err(|e| {
+            use shoal_behavior::BehaviorError as B;
+            use shoal_behavior::planner::PlannerError as P;
+            match &e {
+                B::Parameter { field, value, .. }
+                | B::Planner(P::Weight { field, value } | P::Distance { field, value }) => {
+                    c.invalid(format!("behavior.{field}"), value, e.to_string())
+                }
+                _ => c.invalid("behavior", format!("{b:?}"), e.to_string()),
             }
-            _ => c.invalid("behavior", format!("{b:?}"), e.to_string()),
         })?;
         let recovery_threshold = c.positive("behavior.recovery_threshold", b.recovery_threshold)?;
 
@@ -604,6 +752,8 @@ impl Scenario {
             current,
             trapped_after_s: raw.trapped_after_s,
             raw,
+            origin: origin.to_string(),
+            overrides: Vec::new(),
         })
     }
 
@@ -622,9 +772,14 @@ impl Scenario {
     }
 }
 
+/// The random stream of a generated world that takes its seed from the run's (the sonar, comms
+/// and current use streams 1-3 of the run's seed).
+pub const WORLD_STREAM: u64 = 4;
+
 fn generate_field(
     c: &Checker<'_>,
     field: &raw::RawField,
+    run_seed: u64,
     keep_clear: &[DVec2],
     existing: &[Obstacle],
 ) -> Result<Vec<Obstacle>, ScenarioError> {
@@ -655,7 +810,20 @@ fn generate_field(
             "at most 100000 generated obstacles",
         ));
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(field.seed);
+    let mut rng = if field.seed_from_run {
+        if field.seed != 0 {
+            return Err(c.invalid(
+                "world.field.seed",
+                field.seed,
+                "give either seed or seed_from_run: true, not both",
+            ));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(run_seed);
+        rng.set_stream(WORLD_STREAM);
+        rng
+    } else {
+        ChaCha8Rng::seed_from_u64(field.seed)
+    };
     let mut placed: Vec<(DVec2, f64)> = Vec::with_capacity(field.count);
     let mut attempts = 0usize;
     while placed.len() < field.count {

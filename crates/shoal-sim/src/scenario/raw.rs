@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 pub type RawPoint = (f64, f64);
 
 /// The whole file.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawScenario {
     /// Short name, used for the output folder.
@@ -68,7 +68,7 @@ fn default_trapped_after() -> f64 {
 }
 
 /// Update rates, Hz.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawRates {
     /// Vehicle dynamics and autopilot.
@@ -93,7 +93,7 @@ impl Default for RawRates {
 }
 
 /// The obstacles: listed, generated, or both.
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawWorld {
     /// Obstacles given one by one.
@@ -103,7 +103,7 @@ pub struct RawWorld {
 }
 
 /// One obstacle.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 pub enum RawObstacle {
     /// A cylinder.
     Circle {
@@ -130,7 +130,7 @@ pub enum RawObstacle {
 }
 
 /// A seeded random field of cylinders in a box.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawField {
     /// How many cylinders.
@@ -147,9 +147,13 @@ pub struct RawField {
     /// Minimum gap between two cylinders, m.
     #[serde(default)]
     pub min_gap: f64,
-    /// Seed of the field (independent of the run's seed).
+    /// Seed of the field, independent of the run's seed (unless `seed_from_run`).
     #[serde(default)]
     pub seed: u64,
+    /// Take the field's seed from the run's seed (`--seed`, a sweep's repetitions), so that one
+    /// seed varies both the noise and the geometry; `seed` must then be left out.
+    #[serde(default)]
+    pub seed_from_run: bool,
 }
 
 fn default_keep_clear() -> f64 {
@@ -157,7 +161,7 @@ fn default_keep_clear() -> f64 {
 }
 
 /// A vehicle.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawVehicle {
     /// Leader or follower.
@@ -177,7 +181,7 @@ pub enum RawRole {
 }
 
 /// The vehicle model.
-#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize)]
 pub enum RawModel {
     /// The 3-DOF Fossen-form REMUS 100 preset.
     #[default]
@@ -187,7 +191,7 @@ pub enum RawModel {
 }
 
 /// A formation.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 pub enum RawFormation {
     /// No followers.
     Single,
@@ -230,7 +234,7 @@ impl RawFormation {
 }
 
 /// The sonar.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawSonar {
     /// Horizontal opening, degrees.
@@ -264,7 +268,7 @@ impl Default for RawSonar {
 }
 
 /// Clustering and memory.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawPerception {
     /// Fixed link distance between consecutive returns, m.
@@ -289,7 +293,7 @@ impl Default for RawPerception {
 }
 
 /// The behaviour parameters; see `shoal_behavior::BehaviorParams` for each one's meaning.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 #[allow(missing_docs)]
 pub struct RawBehavior {
@@ -351,7 +355,7 @@ impl Default for RawBehavior {
 }
 
 /// The acoustic link.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawComms {
     /// Each vehicle sends at most this often, Hz.
@@ -376,7 +380,7 @@ impl Default for RawComms {
 }
 
 /// The ocean current.
-#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize)]
 pub enum RawCurrent {
     /// Still water.
     #[default]

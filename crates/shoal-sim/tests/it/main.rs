@@ -3,6 +3,7 @@
 
 mod determinism;
 mod errors;
+mod overrides;
 mod scenarios;
 
 use std::path::{Path, PathBuf};
@@ -18,6 +19,6 @@ pub(crate) fn scenario_path(name: &str) -> PathBuf {
 pub(crate) fn run_bundled(name: &str) -> (Scenario, Recording, Metrics) {
     let scenario = Scenario::load(&scenario_path(name)).unwrap_or_else(|e| panic!("{e}"));
     let recording = run(&scenario, proposed_pilots(&scenario).unwrap()).unwrap();
-    let metrics = Metrics::new(&scenario, "proposed", &recording, 0.0);
+    let metrics = Metrics::new(&scenario, "proposed", &recording, None);
     (scenario, recording, metrics)
 }

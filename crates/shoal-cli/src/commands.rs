@@ -1,0 +1,312 @@
+//! `run`, `compare` and `validate`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use shoal_sim::{
+    Algorithms, Metrics, Observer, Outcome, Recorder, Recording, Scenario, Simulation, Tick,
+};
+
+use crate::{Exit, Failure, ScenarioFlags, output, sweeping};
+
+/// Reads and validates a scenario with the command line's overrides.
+pub(crate) fn load(path: &Path, flags: &ScenarioFlags) -> Result<Scenario, Failure> {
+    let overrides = flags.overrides()?;
+    Scenario::load_with(path, &overrides).map_err(|e| Failure::input(e.to_string()))
+}
+
+/// Says so when `--seed` was given but nothing the run does draws from it.
+fn note_idle_seed(scenario: &Scenario, flags: &ScenarioFlags, algorithms: &[&str]) {
+    if flags.seed.is_some() && scenario.seeded_parts().is_empty() && !algorithms.contains(&"rrt") {
+        eprintln!(
+            "note: nothing in {} draws from the seed (no sonar noise, comms loss, varying current \
+             or world with seed_from_run), so --seed gives the same run as any other seed",
+            scenario.origin
+        );
+    }
+}
+
+/// Makes sure `dir` can be written before hours are spent simulating into it.
+pub(crate) fn check_out_dir(dir: &Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::input(format!("--out {}: cannot create: {e}", dir.display())))?;
+    let probe = dir.join(format!(".shoal-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"")
+        .map_err(|e| Failure::input(format!("--out {}: cannot write there: {e}", dir.display())))?;
+    let _ = std::fs::remove_file(probe);
+    Ok(())
+}
+
+/// A recorder that also drives a progress bar (drawn only on a terminal).
+struct WithProgress<'r, 's> {
+    recorder: &'r mut Recorder<'s>,
+    bar: ProgressBar,
+}
+
+impl Observer for WithProgress<'_, '_> {
+    fn on_tick(&mut self, tick: &Tick<'_>) {
+        self.recorder.on_tick(tick);
+        if tick.step.is_multiple_of(200) {
+            self.bar.set_position(tick.time_s as u64);
+        }
+    }
+
+    fn on_finish(&mut self, outcome: &Outcome) {
+        self.recorder.on_finish(outcome);
+        self.bar.finish_and_clear();
+    }
+}
+
+/// One finished run.
+pub(crate) struct Finished {
+    pub(crate) recording: Recording,
+    pub(crate) metrics: Metrics,
+}
+
+/// Runs `algorithm` on `scenario`; `timed` keeps the wall-clock figures in its metrics.
+pub(crate) fn simulate(
+    algorithms: &dyn Algorithms,
+    scenario: &Scenario,
+    algorithm: &str,
+    progress: bool,
+    timed: bool,
+) -> Result<Finished, Failure> {
+    let built = algorithms
+        .build(algorithm, scenario)
+        .map_err(Failure::input)?;
+    let mut sim = Simulation::new(scenario, built.pilots)
+        .map_err(|e| Failure::input(format!("{}: {e}", scenario.name)))?;
+    let mut recorder = Recorder::new(scenario);
+    let bar = if progress {
+        ProgressBar::new(scenario.duration_s as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} s simulated")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(format!("{} ({algorithm})", scenario.name));
+    let started = Instant::now();
+    {
+        let mut observer = WithProgress {
+            recorder: &mut recorder,
+            bar,
+        };
+        sim.run(&mut observer);
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let recording = recorder.into_recording();
+    let mut metrics = Metrics::new(scenario, algorithm, &recording, timed.then_some(wall));
+    metrics.provenance.parameters = built.parameters;
+    Ok(Finished { recording, metrics })
+}
+
+/// Writes the four files of a run into `dir`.
+pub(crate) fn write_run(
+    dir: &Path,
+    scenario: &Scenario,
+    algorithm: &str,
+    recording: &Recording,
+    metrics: &Metrics,
+) -> Result<(), String> {
+    output::write_atomic(
+        &dir.join("trajectory.csv"),
+        &output::trajectory_csv(recording)?,
+    )?;
+    output::write_atomic(&dir.join("metrics.json"), &output::metrics_json(metrics)?)?;
+    let scene = shoal_report::SceneOptions {
+        algorithm: algorithm.to_string(),
+        ..Default::default()
+    };
+    output::write_atomic(
+        &dir.join("figure.svg"),
+        shoal_report::scene_svg(scenario, recording, &scene).as_bytes(),
+    )?;
+    let dev = shoal_report::DeviationOptions {
+        algorithm: algorithm.to_string(),
+    };
+    output::write_atomic(
+        &dir.join("deviation.svg"),
+        shoal_report::deviation_svg(scenario, recording, &dev).as_bytes(),
+    )?;
+    Ok(())
+}
+
+pub(crate) fn run(
+    algorithms: &dyn Algorithms,
+    path: &Path,
+    out: Option<PathBuf>,
+    algorithm: &str,
+    flags: &ScenarioFlags,
+    timed: bool,
+) -> Result<Exit, Failure> {
+    let scenario = load(path, flags)?;
+    note_idle_seed(&scenario, flags, &[algorithm]);
+    // A wrong name fails now, before the output folder is touched.
+    algorithms
+        .build(algorithm, &scenario)
+        .map_err(Failure::input)?;
+    let dir = out.unwrap_or_else(|| Path::new("runs").join(&scenario.name));
+    check_out_dir(&dir)?;
+    let run = simulate(algorithms, &scenario, algorithm, true, timed)?;
+    write_run(&dir, &scenario, algorithm, &run.recording, &run.metrics).map_err(Failure::failed)?;
+    println!("{}", shoal_report::summary_table(&run.metrics));
+    println!(
+        "wrote {}/{{trajectory.csv, metrics.json, figure.svg, deviation.svg}}",
+        dir.display()
+    );
+    if run.metrics.outcome == "reached" {
+        Ok(Exit::Done)
+    } else {
+        eprintln!(
+            "the run did not reach its goal: {} (exit code 3)",
+            run.metrics.outcome_detail
+        );
+        Ok(Exit::NotReached)
+    }
+}
+
+pub(crate) fn compare(
+    algorithms: &dyn Algorithms,
+    path: &Path,
+    names: &[String],
+    out: Option<PathBuf>,
+    flags: &ScenarioFlags,
+    timed: bool,
+) -> Result<Exit, Failure> {
+    let scenario = load(path, flags)?;
+    if names.is_empty() {
+        return Err(Failure::input("--algorithms: name at least one algorithm"));
+    }
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    note_idle_seed(&scenario, flags, &refs);
+    // Fail before running anything if a name is wrong or does not fit the scenario.
+    for (i, algorithm) in names.iter().enumerate() {
+        if names[..i].contains(algorithm) {
+            return Err(Failure::input(format!(
+                "--algorithms: `{algorithm}` is listed twice"
+            )));
+        }
+        algorithms
+            .build(algorithm, &scenario)
+            .map_err(Failure::input)?;
+    }
+    let dir = out.unwrap_or_else(|| Path::new("runs").join(&scenario.name).join("compare"));
+    check_out_dir(&dir)?;
+    // Each run is independent and deterministic, so they can run side by side.
+    let results: Vec<Result<Finished, Failure>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = names
+            .iter()
+            .map(|a| scope.spawn(|| simulate(algorithms, &scenario, a, false, timed)))
+            .collect();
+        handles
+            .into_iter()
+            .zip(names)
+            .map(|(h, a)| {
+                h.join().unwrap_or_else(|_| {
+                    Err(Failure::failed(format!(
+                        "{}: the `{a}` run panicked",
+                        scenario.name
+                    )))
+                })
+            })
+            .collect()
+    });
+    let mut metrics = Vec::with_capacity(names.len());
+    let mut runs = Vec::with_capacity(names.len());
+    for (algorithm, result) in names.iter().zip(results) {
+        let run = result?;
+        write_run(
+            &dir.join(algorithm),
+            &scenario,
+            algorithm,
+            &run.recording,
+            &run.metrics,
+        )
+        .map_err(Failure::failed)?;
+        metrics.push(run.metrics);
+        runs.push((algorithm.clone(), run.recording));
+    }
+    let mut json =
+        serde_json::to_vec_pretty(&metrics).map_err(|e| Failure::failed(e.to_string()))?;
+    json.push(b'\n');
+    output::write_atomic(&dir.join("comparison.json"), &json).map_err(Failure::failed)?;
+    let table = shoal_report::comparison_markdown(&metrics);
+    output::write_atomic(&dir.join("comparison.md"), table.as_bytes()).map_err(Failure::failed)?;
+    output::write_atomic(
+        &dir.join("comparison.svg"),
+        shoal_report::comparison_svg(&scenario, &runs).as_bytes(),
+    )
+    .map_err(Failure::failed)?;
+    println!("{table}");
+    println!(
+        "wrote {}/{{comparison.json, comparison.md, comparison.svg}} and one folder per algorithm",
+        dir.display()
+    );
+    let failed: Vec<String> = metrics
+        .iter()
+        .filter(|m| m.outcome != "reached")
+        .map(|m| format!("{} ({})", m.algorithm, m.outcome))
+        .collect();
+    if failed.is_empty() {
+        Ok(Exit::Done)
+    } else {
+        eprintln!(
+            "not every run reached its goal: {} (exit code 3)",
+            failed.join(", ")
+        );
+        Ok(Exit::NotReached)
+    }
+}
+
+pub(crate) fn validate(
+    algorithms: &dyn Algorithms,
+    path: &Path,
+    flags: &ScenarioFlags,
+) -> Result<Exit, Failure> {
+    if let Some(raw) = sweeping::read_sweep_file(path)? {
+        let plan = sweeping::plan(
+            algorithms,
+            raw,
+            path,
+            &sweeping::GridFlags::default(),
+            flags,
+        )?;
+        println!(
+            "{}: ok (sweep: {} scenarios × {} cells × {} algorithms × {} repetitions = {} runs)",
+            path.display(),
+            plan.bases.len(),
+            plan.cells.len(),
+            plan.sweep.algorithms.len(),
+            plan.sweep.repetitions,
+            plan.runs.len()
+        );
+        return Ok(Exit::Done);
+    }
+    let scenario = load(path, flags)?;
+    for name in scenario.raw.baselines.keys() {
+        if !algorithms.list().iter().any(|(n, _)| n == name) {
+            return Err(Failure::input(format!(
+                "{}: baselines.{name}: no algorithm is called `{name}`; known: {}",
+                scenario.origin,
+                algorithms
+                    .list()
+                    .iter()
+                    .map(|(n, _)| n.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        algorithms.check(name, &scenario).map_err(Failure::input)?;
+    }
+    println!(
+        "{}: ok ({} vehicles, {} obstacles, {:.0} s)",
+        scenario.name,
+        scenario.vehicles.len(),
+        scenario.world.obstacles().len(),
+        scenario.duration_s
+    );
+    Ok(Exit::Done)
+}
