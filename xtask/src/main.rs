@@ -2,6 +2,7 @@
 //! (the architecture's invariants, also run as ordinary tests) and `paper` (re-runs the paper's
 //! experiments and regenerates `docs/results.md` with its figures).
 
+mod builds;
 mod paper;
 mod tidy;
 
@@ -51,9 +52,19 @@ usage: cargo xtask <task>
 tasks:
   ci     formatting, clippy (warnings are errors) and the workspace's tests
   tidy   the architecture's invariants (layering, crate docs, purity)
-  paper  build the release CLI, re-run the paper's experiments from scenarios/ and write
-         docs/results.md, docs/results/<scenario>/ (figures) and docs/results/timing.md;
-         the binary is looked for in $CARGO_TARGET_DIR/release, else target/release";
+  paper  build the release CLI, re-run the paper's experiments from scenarios/ and the
+         Monte-Carlo sweep (scenarios/sweeps/monte-carlo.ron), and write docs/results.md,
+         docs/results/<scenario>/ and docs/results/monte-carlo/: simulated figures only, so
+         they change only when results do; the binary is looked for in
+         $CARGO_TARGET_DIR/release, else target/release
+  timing re-run the paper's experiments with their wall-clock figures (this machine's) and
+         write docs/results/timing.md
+  isa-check
+         build the CLI for the baseline x86-64 and for x86-64-v3 and check that every bundled
+         scenario gives the same files with both (skipped on a CPU without x86-64-v3)
+  bench-sweep [RUNS]
+         sweep throughput at 1 and 2 jobs (narrow waterway, a random field; RUNS per sweep,
+         default 40), parallel efficiency and per-run setup cost";
 
 fn main() -> ExitCode {
     let task = std::env::args().nth(1).unwrap_or_default();
@@ -69,6 +80,15 @@ fn main() -> ExitCode {
             }
         }
         "paper" => paper::paper(&workspace_root()),
+        "timing" => paper::timing(&workspace_root()),
+        "isa-check" => builds::isa_check(&workspace_root()),
+        "bench-sweep" => match std::env::args().nth(2).map(|n| n.parse::<u64>()) {
+            None => builds::bench_sweep(&workspace_root(), 40),
+            Some(Ok(n)) if n > 0 => builds::bench_sweep(&workspace_root(), n),
+            Some(_) => {
+                Err("bench-sweep: the runs per sweep must be a whole number > 0".to_string())
+            }
+        },
         "help" | "--help" | "-h" => {
             eprintln!("{USAGE}");
             Ok(())

@@ -1,8 +1,11 @@
-//! `cargo xtask paper`: re-runs the paper's experiments from the bundled scenarios with the
-//! release `shoal` binary and writes `docs/results.md` (deterministic: simulated quantities
-//! only) with the figures under `docs/results/<scenario>/`, and `docs/results/timing.md`
-//! (wall-clock figures of this machine, not deterministic).
+//! `cargo xtask paper`: re-runs the paper's experiments from the bundled scenarios, and the
+//! Monte-Carlo sweep over random fields, with the release `shoal` binary, and writes
+//! `docs/results.md` with the figures under `docs/results/<scenario>/` and
+//! `docs/results/monte-carlo/` (deterministic: simulated quantities only, so the files change
+//! only when results do). `cargo xtask timing` writes `docs/results/timing.md` (wall-clock
+//! figures of this machine, not deterministic) and nothing else.
 
+mod monte_carlo;
 mod run;
 mod verdict;
 
@@ -107,43 +110,23 @@ impl Results {
     }
 }
 
-/// Where cargo puts the release binary: `$CARGO_TARGET_DIR` if set (relative to the workspace
-/// root, where the build runs), else `<workspace>/target`.
+/// Where cargo puts the release binary.
 fn shoal_binary(root: &Path) -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .filter(|t| !t.is_empty())
-        .map(|t| root.join(t))
-        .unwrap_or_else(|| root.join("target"));
-    target
+    target_dir(root)
         .join("release")
         .join(format!("shoal{}", std::env::consts::EXE_SUFFIX))
 }
 
-/// Runs one experiment into `docs/results/<scenario>/` and reads its runs back.
-fn run_experiment(root: &Path, shoal: &Path, experiment: &Experiment) -> Result<Vec<Run>, String> {
-    let scenario = format!("scenarios/{}.ron", experiment.scenario);
-    let out = root.join("docs/results").join(experiment.scenario);
-    // Start clean, so no file of an earlier set of algorithms lingers.
-    if out.exists() {
-        fs::remove_dir_all(&out).map_err(|e| format!("cannot clear {}: {e}", out.display()))?;
-    }
-    let algorithms = experiment.algorithms.join(",");
-    let out_arg = format!("docs/results/{}", experiment.scenario);
-    let args = [
-        "compare",
-        scenario.as_str(),
-        "--algorithms",
-        algorithms.as_str(),
-        "--out",
-        out_arg.as_str(),
-    ];
+/// Runs `shoal ARGS` in `root`. Exit code 3 (a run did not reach its goal) is a result, not a
+/// failure: the report says so.
+fn shoal_command(root: &Path, shoal: &Path, args: &[&str]) -> Result<(), String> {
     eprintln!("$ {} {}", shoal.display(), args.join(" "));
     let output = Command::new(shoal)
         .args(args)
         .current_dir(root)
         .output()
         .map_err(|e| format!("could not start {}: {e}", shoal.display()))?;
-    if !output.status.success() {
+    if !(output.status.success() || output.status.code() == Some(3)) {
         return Err(format!(
             "`shoal {}` failed ({}):\n{}",
             args.join(" "),
@@ -151,6 +134,48 @@ fn run_experiment(root: &Path, shoal: &Path, experiment: &Experiment) -> Result<
             String::from_utf8_lossy(&output.stderr).trim_end()
         ));
     }
+    Ok(())
+}
+
+/// Where cargo puts build products: `$CARGO_TARGET_DIR` (relative to the workspace root) or
+/// `<workspace>/target`.
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .filter(|t| !t.is_empty())
+        .map(|t| root.join(t))
+        .unwrap_or_else(|| root.join("target"))
+}
+
+/// Runs one experiment into `<results>/<scenario>/` (`docs/results` for the page, a folder
+/// under `target/` for the timing) and reads its runs back; `timed` keeps the wall-clock
+/// figures.
+fn run_experiment(
+    root: &Path,
+    shoal: &Path,
+    experiment: &Experiment,
+    results: &str,
+    timed: bool,
+) -> Result<Vec<Run>, String> {
+    let scenario = format!("scenarios/{}.ron", experiment.scenario);
+    let out = root.join(results).join(experiment.scenario);
+    // Start clean, so no file of an earlier set of algorithms lingers.
+    if out.exists() {
+        fs::remove_dir_all(&out).map_err(|e| format!("cannot clear {}: {e}", out.display()))?;
+    }
+    let algorithms = experiment.algorithms.join(",");
+    let out_arg = format!("{results}/{}", experiment.scenario);
+    let mut args = vec![
+        "compare",
+        scenario.as_str(),
+        "--algorithms",
+        algorithms.as_str(),
+        "--out",
+        out_arg.as_str(),
+    ];
+    if !timed {
+        args.push("--no-timing");
+    }
+    shoal_command(root, shoal, &args)?;
     let mut runs = run::read_comparison(&out)?;
     for r in &mut runs {
         run::read_frames(&out, r)?;
@@ -161,8 +186,8 @@ fn run_experiment(root: &Path, shoal: &Path, experiment: &Experiment) -> Result<
     Ok(runs)
 }
 
-/// The task: build, run every experiment, write the two reports.
-pub(crate) fn paper(root: &Path) -> Result<(), String> {
+/// Builds the release CLI and returns its path.
+fn build_shoal(root: &Path) -> Result<PathBuf, String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
     crate::run(&cargo, &["build", "--release", "-p", "shoal-cli"])?;
     let shoal = shoal_binary(root);
@@ -172,15 +197,68 @@ pub(crate) fn paper(root: &Path) -> Result<(), String> {
             shoal.display()
         ));
     }
+    Ok(shoal)
+}
+
+/// The task: build, run every experiment and the Monte-Carlo sweep, write the report. Only
+/// simulated quantities are written, so the files change only when results do.
+pub(crate) fn paper(root: &Path) -> Result<(), String> {
+    let shoal = build_shoal(root)?;
     let mut runs = Vec::new();
     for experiment in EXPERIMENTS {
-        runs.extend(run_experiment(root, &shoal, experiment)?);
+        runs.extend(run_experiment(
+            root,
+            &shoal,
+            experiment,
+            "docs/results",
+            false,
+        )?);
     }
     let results = Results { runs };
-    let report = results_md(&results)?;
+    // The Monte-Carlo sweep, from scratch (a folder of an earlier build would be refused).
+    let sweep_dir = target_dir(root).join("paper/monte-carlo");
+    if sweep_dir.exists() {
+        fs::remove_dir_all(&sweep_dir)
+            .map_err(|e| format!("cannot clear {}: {e}", sweep_dir.display()))?;
+    }
+    let sweep_arg = sweep_dir.display().to_string();
+    shoal_command(
+        root,
+        &shoal,
+        &["sweep", monte_carlo::SWEEP, "--out", &sweep_arg],
+    )?;
+    let summary_dir = root.join("docs/results/monte-carlo");
+    if summary_dir.exists() {
+        fs::remove_dir_all(&summary_dir)
+            .map_err(|e| format!("cannot clear {}: {e}", summary_dir.display()))?;
+    }
+    shoal_command(
+        root,
+        &shoal,
+        &["summarize", &sweep_arg, "--out", "docs/results/monte-carlo"],
+    )?;
+    let summary = monte_carlo::Summary::read(&summary_dir.join("summary.json"))?;
+    let report = results_md(&results, &summary)?;
     write(&root.join("docs/results.md"), &report)?;
-    write(&root.join("docs/results/timing.md"), &timing_md(&results))?;
-    eprintln!("wrote docs/results.md, docs/results/timing.md and docs/results/<scenario>/");
+    eprintln!("wrote docs/results.md, docs/results/<scenario>/ and docs/results/monte-carlo/");
+    Ok(())
+}
+
+/// `cargo xtask timing`: the wall-clock figures of every experiment on this machine, into
+/// docs/results/timing.md (the runs themselves go under target/, not into docs/).
+pub(crate) fn timing(root: &Path) -> Result<(), String> {
+    let shoal = build_shoal(root)?;
+    let out = target_dir(root).join("paper/timing");
+    let out_arg = out.strip_prefix(root).unwrap_or(&out).display().to_string();
+    let mut runs = Vec::new();
+    for experiment in EXPERIMENTS {
+        runs.extend(run_experiment(root, &shoal, experiment, &out_arg, true)?);
+    }
+    write(
+        &root.join("docs/results/timing.md"),
+        &timing_md(&Results { runs }),
+    )?;
+    eprintln!("wrote docs/results/timing.md");
     Ok(())
 }
 
@@ -326,11 +404,13 @@ a claim come out; where a claim does not reproduce, the numbers say so.
 
 Every number here is simulated, so re-running the task gives this file byte for byte.
 Wall-clock figures (planner compute time per decision, run time, real-time factor) depend on
-the machine and are in [results/timing.md](results/timing.md) instead. Each experiment's
+the machine and are in [results/timing.md](results/timing.md) instead, written by
+`cargo xtask timing` alone. Each experiment's
 folder `results/<scenario>/` holds `comparison.json`, `comparison.md`, `comparison.svg` and,
 per algorithm, `metrics.json`, `figure.svg` and `deviation.svg`; the per-run
 `trajectory.csv` files are not kept and are written again by the command the task runs:
-`shoal compare scenarios/<scenario>.ron --algorithms <list> --out docs/results/<scenario>`.
+`shoal compare scenarios/<scenario>.ron --algorithms <list> --out docs/results/<scenario>
+--no-timing`.
 
 ";
 
@@ -374,7 +454,8 @@ struct Section {
     body: String,
 }
 
-fn results_md(results: &Results) -> Result<String, String> {
+fn results_md(results: &Results, mc: &monte_carlo::Summary) -> Result<String, String> {
+    let (body, claims) = monte_carlo::section(mc)?;
     let sections = vec![
         table_1(results)?,
         table_2(results)?,
@@ -383,6 +464,12 @@ fn results_md(results: &Results) -> Result<String, String> {
         table_6(results)?,
         table_7(results)?,
         five(results)?,
+        Section {
+            title: "Monte-Carlo: 200 random fields per group size",
+            anchor: "monte-carlo-200-random-fields-per-group-size",
+            claims,
+            body,
+        },
     ];
     let mut s = INTRO.to_string();
     s += "## Summary\n\n";
@@ -759,7 +846,7 @@ fn five(results: &Results) -> Result<Section, String> {
 fn timing_md(results: &Results) -> String {
     let mut s = String::from(
         "# Timing (this machine, not deterministic)\n\n\
-         Wall-clock figures of the last `cargo xtask paper` run: they change from run to run and \
+         Wall-clock figures of the last `cargo xtask timing` run: they change from run to run and \
          machine to machine, so they are kept out of [../results.md](../results.md). Planner \
          compute time is the wall-clock time of one decision of a vehicle's pilot (behaviour \
          selection and planning), averaged over the run; the mean and max columns are over the \
@@ -827,10 +914,11 @@ mod tests {
             scenario: "single-discrete",
             algorithms: &["proposed"],
         };
-        let error = run_experiment(&root, &fake, &experiment).unwrap_err();
+        let error = run_experiment(&root, &fake, &experiment, "out", false).unwrap_err();
         assert!(error.contains("failed"), "{error}");
         assert!(error.contains("error: scenario broken"), "{error}");
-        let missing = run_experiment(&root, &root.join("nowhere"), &experiment).unwrap_err();
+        let missing =
+            run_experiment(&root, &root.join("nowhere"), &experiment, "out", false).unwrap_err();
         assert!(missing.contains("could not start"), "{missing}");
         fs::remove_dir_all(&root).unwrap();
     }

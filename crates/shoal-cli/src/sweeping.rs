@@ -64,6 +64,24 @@ pub(crate) struct SweepArgs {
     /// <out>/runs/.
     #[arg(long)]
     keep_runs: bool,
+    /// Resume a folder whose runs another build of shoal made (by default refused: the
+    /// records would mix two versions of the algorithms).
+    #[arg(long)]
+    allow_other_build: bool,
+}
+
+/// `sha256:` of this program's executable: what tells one build from another.
+fn build_id() -> Option<String> {
+    use sha2::Digest as _;
+    let bytes = std::fs::read(std::env::current_exe().ok()?).ok()?;
+    let digest = sha2::Sha256::digest(&bytes);
+    Some(format!(
+        "sha256:{}",
+        digest
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect::<String>()
+    ))
 }
 
 /// `shoal summarize`.
@@ -227,6 +245,8 @@ pub(crate) fn sweep(algorithms: &dyn Algorithms, args: &SweepArgs) -> Result<Exi
         jobs,
         shard,
         keep: args.keep_runs.then_some(&keep as &dyn shoal_sweep::RunSink),
+        build: build_id(),
+        allow_other_build: args.allow_other_build,
     };
     let bar = ProgressBar::new(0);
     bar.set_style(

@@ -88,6 +88,20 @@ pub enum SweepError {
         /// The hash now.
         now: String,
     },
+    /// The folder's runs were made by another build of the program.
+    #[error(
+        "{}: its runs were made by another build ({earlier}; this one is {now}): resuming would mix \
+         the results of two versions; sweep into a new folder, or pass --allow-other-build",
+        dir.display()
+    )]
+    OtherBuild {
+        /// The folder.
+        dir: PathBuf,
+        /// The build recorded.
+        earlier: String,
+        /// This build.
+        now: String,
+    },
     /// The worker threads could not be started.
     #[error("cannot start the worker threads: {0}")]
     Threads(String),

@@ -76,6 +76,20 @@ pub struct Options<'a> {
     pub shard: Shard,
     /// Where each run's own files go, if they are kept.
     pub keep: Option<&'a dyn RunSink>,
+    /// What identifies the program making the runs (the CLI gives a hash of its executable).
+    /// A folder whose runs were made by another build is not resumed: its records would mix
+    /// two versions of the algorithms. `None` skips the check.
+    pub build: Option<String>,
+    /// Resume a folder made by another build all the same.
+    pub allow_other_build: bool,
+}
+
+/// What `sweep.json` holds: the sweep and the build that ran it.
+#[derive(Serialize)]
+struct SweepJson<'a> {
+    #[serde(flatten)]
+    sweep: &'a crate::spec::Sweep,
+    build: Option<&'a str>,
 }
 
 /// A run that could not be made.
@@ -229,11 +243,32 @@ pub fn execute(
         origin: dir.display().to_string(),
         source: e,
     })?;
-    crate::write_atomic(
-        &dir.join("sweep.json"),
-        &serde_json::to_vec_pretty(&plan.sweep).unwrap_or_default(),
-    )?;
     let done = completed(dir)?;
+    let spec_path = dir.join("sweep.json");
+    if let (Some(build), false, false) =
+        (&options.build, options.allow_other_build, done.is_empty())
+    {
+        let earlier: Option<String> = std::fs::read_to_string(&spec_path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v.get("build").and_then(|b| b.as_str()).map(str::to_string));
+        if let Some(earlier) = earlier
+            && earlier != *build
+        {
+            return Err(SweepError::OtherBuild {
+                dir: dir.to_path_buf(),
+                earlier,
+                now: build.clone(),
+            });
+        }
+    }
+    let spec = SweepJson {
+        sweep: &plan.sweep,
+        build: options.build.as_deref(),
+    };
+    let mut json = serde_json::to_vec_pretty(&spec).unwrap_or_default();
+    json.push(b'\n');
+    crate::write_atomic(&spec_path, &json)?;
     let mine: Vec<&PlannedRun> = plan
         .runs
         .iter()

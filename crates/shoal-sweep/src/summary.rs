@@ -55,6 +55,8 @@ pub struct Row {
     pub min_obstacle_clearance_m: Option<f64>,
     /// Smallest inter-vehicle distance, m.
     pub min_inter_vehicle_distance_m: Option<f64>,
+    /// Largest inter-vehicle distance, m.
+    pub max_inter_vehicle_distance_m: Option<f64>,
     /// Mean formation deviation, m.
     pub mean_formation_deviation_m: Option<f64>,
     /// Largest formation deviation, m.
@@ -97,8 +99,9 @@ pub struct MetricSpec {
     pub what: &'static str,
     /// Whether smaller is better.
     pub lower_is_better: bool,
-    /// Whether it counts only for runs that reached (a time to a goal never reached is not a
-    /// number).
+    /// Whether it counts only for runs that reached: the quality of a run (its formation
+    /// deviation, time, path, smoothness) is compared over runs that reached, the safety
+    /// figures (clearances) over every run; success itself is compared on its own.
     pub only_reached: bool,
     /// Its value in a record.
     pub get: fn(&Row) -> Option<f64>,
@@ -110,21 +113,21 @@ pub const METRICS: &[MetricSpec] = &[
         name: "mean_formation_deviation_m",
         what: "mean δ (m)",
         lower_is_better: true,
-        only_reached: false,
+        only_reached: true,
         get: |r| r.mean_formation_deviation_m,
     },
     MetricSpec {
         name: "peak_formation_deviation_m",
         what: "peak δ (m)",
         lower_is_better: true,
-        only_reached: false,
+        only_reached: true,
         get: |r| r.peak_formation_deviation_m,
     },
     MetricSpec {
         name: "time_deviation_at_threshold_s",
         what: "time with δ ≥ 7.5 m (s)",
         lower_is_better: true,
-        only_reached: false,
+        only_reached: true,
         get: |r| r.time_deviation_at_threshold_s,
     },
     MetricSpec {
@@ -140,6 +143,13 @@ pub const METRICS: &[MetricSpec] = &[
         lower_is_better: false,
         only_reached: false,
         get: |r| r.min_inter_vehicle_distance_m,
+    },
+    MetricSpec {
+        name: "max_inter_vehicle_distance_m",
+        what: "max inter-vehicle distance (m)",
+        lower_is_better: true,
+        only_reached: true,
+        get: |r| r.max_inter_vehicle_distance_m,
     },
     MetricSpec {
         name: "time_to_goal_s",
@@ -588,26 +598,26 @@ impl Summary {
                 };
                 let _ = writeln!(
                     out,
-                    "| success | {} | {} only {} / {} only {} | {:+.3} (rate difference) | {:.3} | {} |",
+                    "| success | {} | {} only {} / {} only {} | {:+.3} (rate difference) | {} | {} |",
                     c.success.n,
                     c.first,
                     c.success.first_only,
                     c.second,
                     c.success.second_only,
                     c.success.effect,
-                    c.success.p,
+                    p_text(c.success.p),
                     verdict(&c.more_successful)
                 );
                 for m in METRICS {
                     if let Some(mc) = c.metrics.get(m.name) {
                         let _ = writeln!(
                             out,
-                            "| {} | {} | {:+.3} | {:+.3} (rank-biserial) | {:.3} | {} |",
+                            "| {} | {} | {:+.3} | {:+.3} (rank-biserial) | {} | {} |",
                             m.what,
                             mc.test.n,
                             mc.test.median_difference,
                             mc.test.rank_biserial,
-                            mc.test.p,
+                            p_text(mc.test.p),
                             verdict(&mc.better)
                         );
                     }
@@ -616,6 +626,15 @@ impl Summary {
             }
         }
         out
+    }
+}
+
+/// A p-value in a table: three decimals, or "< 0.001".
+fn p_text(p: f64) -> String {
+    if p < 0.001 {
+        "< 0.001".to_string()
+    } else {
+        format!("{p:.3}")
     }
 }
 

@@ -402,3 +402,119 @@ fn shards_from_flags_and_array_job_variables_merge_to_the_whole() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// A small sweep file for the cluster examples: 8 runs.
+fn small_sweep(dir: &Path) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join("sweep.ron");
+    std::fs::write(
+        &path,
+        format!(
+            "(name: \"cluster\", scenarios: [{:?}], set: [\"sonar.range_sigma=0.5\", \"duration_s=60.0\"], repetitions: 8)",
+            scenario("single-discrete").display().to_string()
+        ),
+    )
+    .unwrap();
+    path
+}
+
+fn examples() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples")
+}
+
+#[cfg(unix)]
+#[test]
+fn the_slurm_example_runs_one_shard_per_array_task() {
+    let dir = scratch("slurm");
+    let sweep = small_sweep(&dir);
+    let (out, whole) = (dir.join("out"), dir.join("whole"));
+    for id in 1..=4 {
+        let (c, _, e) = code(
+            Command::new("bash")
+                .arg(examples().join("slurm-sweep.sh"))
+                .arg(&sweep)
+                .arg(&out)
+                .env("SHOAL", env!("CARGO_BIN_EXE_shoal"))
+                .env("SLURM_ARRAY_TASK_ID", id.to_string())
+                .env("SLURM_ARRAY_TASK_MIN", "1")
+                .env("SLURM_ARRAY_TASK_MAX", "4")
+                .env("SLURM_CPUS_PER_TASK", "1"),
+        );
+        assert_eq!(c, 0, "{e}");
+        assert!(out.join(format!("runs.shard-{id}-of-4.jsonl")).exists());
+    }
+    assert_eq!(
+        code(
+            shoal()
+                .arg("sweep")
+                .arg(&sweep)
+                .arg("--out")
+                .arg(&whole)
+                .env_remove("SLURM_ARRAY_TASK_ID")
+        )
+        .0,
+        0
+    );
+    let merged = |d: &Path| {
+        let mut lines: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "jsonl"))
+            .flat_map(|p| {
+                std::fs::read_to_string(p)
+                    .unwrap()
+                    .lines()
+                    .map(str::to_string)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        lines.sort();
+        lines
+    };
+    assert_eq!(merged(&out), merged(&whole));
+    assert_eq!(merged(&out).len(), 8);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_kubernetes_example_runs_one_shard_per_index() {
+    let dir = scratch("k8s");
+    let sweep = small_sweep(&dir);
+    let out = dir.join("out");
+    let manifest = std::fs::read_to_string(examples().join("k8s-indexed-job.yaml")).unwrap();
+    // The container's command, as the manifest lists it.
+    let mut command: Vec<String> = manifest
+        .lines()
+        .skip_while(|l| !l.trim_start().starts_with("command:"))
+        .skip(1)
+        .take_while(|l| l.trim_start().starts_with("- "))
+        .map(|l| l.trim_start()[2..].trim_matches('"').to_string())
+        .collect();
+    assert_eq!(command[0], "shoal");
+    let completions: u64 = manifest
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("completions: "))
+        .unwrap()
+        .parse()
+        .unwrap();
+    for arg in &mut command {
+        if arg == "/data/sweeps/my-sweep.ron" {
+            *arg = sweep.display().to_string();
+        } else if arg == "/data/sweeps/my-sweep" {
+            *arg = out.display().to_string();
+        }
+    }
+    for index in 0..completions {
+        let (c, _, e) = code(
+            Command::new(env!("CARGO_BIN_EXE_shoal"))
+                .args(&command[1..])
+                .env("JOB_COMPLETION_INDEX", index.to_string())
+                .env_remove("SLURM_ARRAY_TASK_ID"),
+        );
+        assert_eq!(c, 0, "{e}");
+    }
+    let (c, o, e) = code(shoal().arg("summarize").arg(&out));
+    assert_eq!(c, 0, "{e}");
+    assert!(o.contains("8 runs summarised"), "{o}");
+    let _ = std::fs::remove_dir_all(dir);
+}

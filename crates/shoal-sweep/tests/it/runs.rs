@@ -13,14 +13,19 @@ const BODY: &str = r#"name: "t", algorithms: ["proposed", "cautious"], repetitio
     set: ["sonar.range_sigma=0.5", "duration_s=120.0"],
     axes: [(path: "behavior.alpha", values: [0.5, 2.0])]"#;
 
-fn run(dir: &Path, jobs: usize, shard: Shard) -> shoal_sweep::Report {
-    let p = plan(BODY).unwrap();
-    let options = Options {
+fn options(jobs: usize, shard: Shard, build: &str) -> Options<'static> {
+    Options {
         jobs,
         shard,
         keep: None,
-    };
-    execute(&p, dir, &TwoAlgorithms, &options, &()).unwrap()
+        build: Some(build.to_string()),
+        allow_other_build: false,
+    }
+}
+
+fn run(dir: &Path, jobs: usize, shard: Shard) -> shoal_sweep::Report {
+    let p = plan(BODY).unwrap();
+    execute(&p, dir, &TwoAlgorithms, &options(jobs, shard, "b1"), &()).unwrap()
 }
 
 /// Every records line of a folder, sorted.
@@ -124,14 +129,37 @@ fn a_changed_scenario_is_not_mixed_with_old_runs() {
     let dir = scratch("changed");
     run(&dir, 2, Shard::new(0, 4).unwrap());
     let other = plan(&BODY.replace("duration_s=120.0", "duration_s=110.0")).unwrap();
-    let options = Options {
-        jobs: 1,
-        shard: Shard::new(0, 4).unwrap(),
-        keep: None,
-    };
-    let e = execute(&other, &dir, &TwoAlgorithms, &options, &()).unwrap_err();
+    let e = execute(
+        &other,
+        &dir,
+        &TwoAlgorithms,
+        &options(1, Shard::new(0, 4).unwrap(), "b1"),
+        &(),
+    )
+    .unwrap_err();
     assert!(matches!(e, SweepError::Changed { .. }), "{e}");
     assert!(e.to_string().contains("new folder"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn another_build_does_not_resume_a_folder() {
+    let dir = scratch("build");
+    run(&dir, 2, Shard::new(1, 4).unwrap());
+    let p = plan(BODY).unwrap();
+    let e = execute(
+        &p,
+        &dir,
+        &TwoAlgorithms,
+        &options(2, Shard::WHOLE, "b2"),
+        &(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, SweepError::OtherBuild { .. }), "{e}");
+    let mut allow = options(2, Shard::WHOLE, "b2");
+    allow.allow_other_build = true;
+    let r = execute(&p, &dir, &TwoAlgorithms, &allow, &()).unwrap();
+    assert_eq!((r.done_before, r.ran), (3, 9));
     let _ = std::fs::remove_dir_all(dir);
 }
 
