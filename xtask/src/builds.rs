@@ -175,15 +175,40 @@ pub(crate) fn isa_check(root: &Path) -> Result<(), String> {
     }
 }
 
-/// Parses the sweep's summary line: runs made and the in-sweep wall time, s.
-fn sweep_figures(stdout: &str) -> Option<(f64, f64, f64)> {
+/// What a sweep prints about itself.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SweepFigures {
+    /// Runs made.
+    runs: f64,
+    /// The sweep's wall time, s.
+    secs: f64,
+    /// Setup and writing as a share of simulating, %.
+    setup: f64,
+    /// How much of the wall time the workers spent on runs, %.
+    busy: f64,
+}
+
+/// Parses the sweep's summary lines.
+fn sweep_figures(stdout: &str) -> Option<SweepFigures> {
     let line = stdout.lines().find(|l| l.starts_with("sweep "))?;
     let ran = line.split("; ran ").nth(1)?;
     let runs: f64 = ran.split_whitespace().next()?.parse().ok()?;
     let secs: f64 = ran.split(" in ").nth(1)?.split(" s").next()?.parse().ok()?;
     let per = stdout.lines().find(|l| l.starts_with("per run: "))?;
-    let share: f64 = per.split('(').nth(1)?.split(" %").next()?.parse().ok()?;
-    Some((runs, secs, share))
+    let setup: f64 = per.split('(').nth(1)?.split(" %").next()?.parse().ok()?;
+    let busy: f64 = per
+        .split(" busy ")
+        .nth(1)?
+        .split(" %")
+        .next()?
+        .parse()
+        .ok()?;
+    Some(SweepFigures {
+        runs,
+        secs,
+        setup,
+        busy,
+    })
 }
 
 /// `cargo xtask bench-sweep [RUNS]`: the throughput of `shoal sweep` at one and two jobs, in
@@ -203,6 +228,7 @@ pub(crate) fn bench_sweep(root: &Path, runs: u64) -> Result<(), String> {
         let mut rate = [Vec::new(), Vec::new()];
         let mut whole = [Vec::new(), Vec::new()];
         let mut share = Vec::new();
+        let mut busy = Vec::new();
         for (round, jobs) in [1usize, 2, 2, 1, 1, 2, 2, 1].iter().enumerate() {
             let dir = out.join(format!("r{round}"));
             let _ = fs::remove_dir_all(&dir);
@@ -224,11 +250,14 @@ pub(crate) fn bench_sweep(root: &Path, runs: u64) -> Result<(), String> {
                 ],
             )?;
             let command_s = started.elapsed().as_secs_f64();
-            let (n, secs, setup) = sweep_figures(&stdout)
+            let f = sweep_figures(&stdout)
                 .ok_or_else(|| format!("cannot read the sweep's figures in:\n{stdout}"))?;
-            rate[jobs - 1].push(n / secs);
-            whole[jobs - 1].push(n / command_s);
-            share.push(setup);
+            rate[jobs - 1].push(f.runs / f.secs);
+            whole[jobs - 1].push(f.runs / command_s);
+            share.push(f.setup);
+            if *jobs == 2 {
+                busy.push(f.busy);
+            }
             let _ = fs::remove_dir_all(&dir);
         }
         let median = |v: &mut Vec<f64>| {
@@ -239,14 +268,15 @@ pub(crate) fn bench_sweep(root: &Path, runs: u64) -> Result<(), String> {
         let (r1, r2) = (median(&mut rate[0]), median(&mut rate[1]));
         let (w1, w2) = (median(&mut whole[0]), median(&mut whole[1]));
         rows.push(format!(
-            "| {scene} | {runs} | {r1:.2} | {r2:.2} | {:.1} % | {w1:.2} | {w2:.2} | {:.2} % |",
+            "| {scene} | {runs} | {r1:.2} | {r2:.2} | {:.1} % | {:.1} % | {w1:.2} | {w2:.2} | {:.2} % |",
             100.0 * r2 / (2.0 * r1),
+            median(&mut busy),
             median(&mut share)
         ));
     }
     println!(
-        "| scene | runs per sweep | runs/s, 1 job | runs/s, 2 jobs | parallel efficiency | runs/s, 1 job, whole command | runs/s, 2 jobs, whole command | setup and writing, % of simulating |\n\
-         | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n{}",
+        "| scene | runs per sweep | runs/s, 1 job | runs/s, 2 jobs | parallel efficiency | workers busy, 2 jobs | runs/s, 1 job, whole command | runs/s, 2 jobs, whole command | setup and writing, % of simulating |\n\
+         | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n{}",
         rows.join("\n")
     );
     println!(
@@ -262,8 +292,16 @@ mod tests {
     #[test]
     fn the_sweep_summary_is_read() {
         let out = "sweep x: 40 runs planned; 0 were done before; ran 40 in 2.8 s (14.37 runs/s on 1 threads)\n\
-                   per run: 69.1 ms simulating, 0.38 ms setting up and writing (0.5 % of the simulation)\n";
-        assert_eq!(sweep_figures(out), Some((40.0, 2.8, 0.5)));
+                   per run: 69.1 ms simulating, 0.38 ms setting up and writing (0.5 % of the simulation); the 2 workers were busy 98.5 % of the time\n";
+        assert_eq!(
+            sweep_figures(out),
+            Some(SweepFigures {
+                runs: 40.0,
+                secs: 2.8,
+                setup: 0.5,
+                busy: 98.5
+            })
+        );
         assert_eq!(sweep_figures("nothing"), None);
     }
 }

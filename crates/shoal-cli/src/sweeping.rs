@@ -302,10 +302,12 @@ pub(crate) fn sweep(algorithms: &dyn Algorithms, args: &SweepArgs) -> Result<Exi
     );
     if report.ran > 0 && simulate > 0.0 {
         println!(
-            "per run: {:.1} ms simulating, {:.2} ms setting up and writing ({:.1} % of the simulation)",
+            "per run: {:.1} ms simulating, {:.2} ms setting up and writing ({:.1} % of the simulation); \
+             the {jobs} workers were busy {:.1} % of the time",
             1e3 * simulate / report.ran as f64,
             1e3 * overhead / report.ran as f64,
-            100.0 * overhead / simulate
+            100.0 * overhead / simulate,
+            100.0 * (simulate + overhead) / (wall * jobs.min(report.ran) as f64)
         );
     }
     println!("records: {}", report.records.display());

@@ -212,6 +212,8 @@ fn a_sweep_runs_summarises_and_exits_0_whatever_the_outcomes() {
         o.contains("12 runs planned") && o.contains("not reached: timeout 12"),
         "{o}"
     );
+    // stderr is not a terminal here: no progress bar is drawn into it.
+    assert!(!e.contains("runs ·") && !e.contains("ETA"), "{e}");
     let lines = sorted_records(&out);
     assert_eq!(lines.len(), 12);
     let first: serde_json::Value = serde_json::from_str(&lines[0]).unwrap();
