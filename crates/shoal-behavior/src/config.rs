@@ -37,6 +37,11 @@ pub enum BehaviorError {
     },
 }
 
+/// How much nearer than its present clearance a heading may take a vehicle that is already
+/// inside its tight corridor, m: the sampling of walls into points (a few centimetres) and no
+/// more.
+const CLOSING_TOLERANCE: f64 = 0.1;
+
 /// Every tunable number of the leader and follower behaviours.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BehaviorParams {
@@ -89,6 +94,29 @@ pub struct BehaviorParams {
     pub speed_rate: f64,
     /// How far ahead keeping apart predicts the tracks, s (typical 25).
     pub separation_horizon_s: f64,
+    /// The lateral margin kept beyond the safety distance in tight water, m (typical 0.2: the
+    /// hull's radius, 0.1 m, and as much again for steering). Where no heading keeps the full
+    /// clearance corridor (D_min + `clearance_margin`), a vehicle may still pass with this much
+    /// beyond its safety distance on each side; so the narrowest passage is
+    /// 2 (safety + `tight_margin`), 20.4 m with the defaults. Never more than
+    /// `clearance_margin` (tight water keeps less room, not more).
+    pub tight_margin: f64,
+    /// A heading that keeps only the tight corridor is taken instead of the full corridor's best
+    /// when it is nearer the goal heading by more than this, deg (typical 30): a passage toward
+    /// the goal beats going round it, a slightly shorter way past an obstacle does not beat
+    /// keeping the margin.
+    pub tight_detour_deg: f64,
+    /// The leader has made no progress when its distance to the goal has not come down by
+    /// `min_progress` in this long, s (typical 120: at 1.5 m/s, 180 m of travel).
+    pub progress_window_s: f64,
+    /// Progress, m (typical 10).
+    pub min_progress: f64,
+    /// The leader slows down before a narrow passage until the column has formed behind it, but
+    /// no longer than this, s (typical 60).
+    pub column_wait_s: f64,
+    /// The leader's speed while the column forms, m/s (typical 1.0: slower than V_l, so the
+    /// followers that must fall back can, at their minimum speed).
+    pub column_speed: f64,
 }
 
 impl Default for BehaviorParams {
@@ -100,6 +128,7 @@ impl Default for BehaviorParams {
                 alpha: 1.0,
                 beta: 1.0,
                 risk_distance: 45.0,
+                normalization: shoal_planner::Normalization::Max,
             },
             leader_speed: 1.5,
             min_speed: 0.5,
@@ -120,6 +149,12 @@ impl Default for BehaviorParams {
             turning_radius: 25.0,
             speed_rate: 0.2,
             separation_horizon_s: 25.0,
+            tight_margin: 0.2,
+            tight_detour_deg: 30.0,
+            progress_window_s: 120.0,
+            min_progress: 10.0,
+            column_wait_s: 60.0,
+            column_speed: 1.0,
         }
     }
 }
@@ -134,6 +169,28 @@ impl BehaviorParams {
     /// Half-width of every vehicle's clearance corridor: D_min plus the margin, m.
     pub fn corridor_half_width(&self) -> f64 {
         self.obstacle_safety + self.clearance_margin
+    }
+
+    /// Half-width of the corridor in tight water for a vehicle keeping `safety` from obstacles:
+    /// the safety distance and the tight margin, m.
+    pub fn tight_half_width(&self, safety: f64) -> f64 {
+        safety + self.tight_margin.min(self.clearance_margin)
+    }
+
+    /// The tight corridor's half-width for a vehicle keeping `safety` whose nearest obstacle
+    /// point is `nearest` away, m. A vehicle that has come nearer than the tight corridor (a
+    /// wall alongside in a narrow channel, after a turn) plans with a corridor as wide as its
+    /// clearance, less a tolerance: it may go along or away, never closer. Below half the
+    /// tight corridor it keeps half (then only headings away from the point are open).
+    pub fn tight_corridor(&self, safety: f64, nearest: f64) -> f64 {
+        let full = self.tight_half_width(safety);
+        (nearest - CLOSING_TOLERANCE).min(full).max(0.5 * full)
+    }
+
+    /// The narrowest passage a vehicle keeping `safety` from obstacles can take: a tight
+    /// corridor on each side, m.
+    pub fn narrowest_passage(&self, safety: f64) -> f64 {
+        2.0 * self.tight_half_width(safety)
     }
 
     /// How far from a vehicle sailing at `speed` an obstacle matters to a pilot that plans
@@ -179,6 +236,8 @@ impl BehaviorParams {
             ("turning_radius", self.turning_radius),
             ("speed_rate", self.speed_rate),
             ("separation_horizon_s", self.separation_horizon_s),
+            ("progress_window_s", self.progress_window_s),
+            ("column_speed", self.column_speed),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -195,6 +254,10 @@ impl BehaviorParams {
             ("recover_after_s", self.recover_after_s),
             ("lookahead", self.lookahead),
             ("clearance_margin", self.clearance_margin),
+            ("tight_margin", self.tight_margin),
+            ("tight_detour_deg", self.tight_detour_deg),
+            ("min_progress", self.min_progress),
+            ("column_wait_s", self.column_wait_s),
         ];
         for (field, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
@@ -217,6 +280,13 @@ impl BehaviorParams {
                 field: "avoid_min_speed",
                 value: self.avoid_min_speed,
                 expected: "no more than max_speed",
+            });
+        }
+        if self.column_speed > self.leader_speed {
+            return Err(BehaviorError::Parameter {
+                field: "column_speed",
+                value: self.column_speed,
+                expected: "no more than leader_speed",
             });
         }
         if self.leader_speed > self.max_speed {

@@ -7,14 +7,14 @@ use std::collections::VecDeque;
 
 use shoal_formation::{FormationKind, avoidance_target, virtual_target};
 use shoal_geom::{DVec2, Pose, heading_of, heading_vector};
-use shoal_planner::{LocalPlanner, PlanRequest, SectorPlanner, SectorTerms};
+use shoal_planner::{SectorPlanner, SectorTerms};
 
 use crate::config::{BehaviorError, BehaviorParams};
-use crate::leader::most_open;
 use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
 use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart};
+use crate::steering::{Steer, SteerRequest, steer};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -52,6 +52,8 @@ pub struct FollowerPilot {
     established: bool,
     arrived: bool,
     trajectory: VecDeque<DVec2>,
+    /// The sector terms of the plan behind the latest avoidance decision.
+    terms: Vec<SectorTerms>,
 }
 
 impl FollowerPilot {
@@ -73,6 +75,7 @@ impl FollowerPilot {
             established: false,
             arrived: false,
             trajectory: VecDeque::new(),
+            terms: Vec::new(),
         })
     }
 
@@ -171,35 +174,6 @@ impl FollowerPilot {
             speed,
             heading: heading_of(aim - pose.position),
         })
-    }
-}
-
-impl FollowerPilot {
-    /// The planner's `decision` heading, unless the turn the vehicle needs to come round to it
-    /// would take it inside the clearance corridor; then the best-scoring admissible sector whose
-    /// turn does not (the planner's own heading if none does).
-    fn turnable(&self, turns: &mut TurnCheck, speed: f64, decision: f64) -> f64 {
-        let mut clear = |heading: f64| {
-            turns.clear(Command {
-                speed: speed.max(self.params.avoid_min_speed),
-                heading,
-            })
-        };
-        if clear(decision) {
-            return decision;
-        }
-        let mut ranked: Vec<&SectorTerms> = self
-            .planner
-            .sector_terms()
-            .iter()
-            .filter(|t| t.admissible)
-            .collect();
-        ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
-        ranked
-            .into_iter()
-            .map(|t| t.heading)
-            .find(|&h| clear(h))
-            .unwrap_or(decision)
     }
 }
 
@@ -322,7 +296,7 @@ impl Pilot for FollowerPilot {
 
         let mut status = PilotStatus::Underway;
         let mut avoid_toward = None;
-        let (mut command, behavior) = if formation.kind() == FormationKind::Inline
+        let (mut command, mut behavior) = if formation.kind() == FormationKind::Inline
             && self.established
         {
             match self.follow(&pose, &leader, slot.distance, leader_speed) {
@@ -366,42 +340,53 @@ impl Pilot for FollowerPilot {
             )
         };
 
-        if let Some(goal_heading) = avoid_toward {
-            let layout = self.planner.layout();
-            let ranges = self
+        // Obstacle avoidance comes before any formation rule: a follow heading (the leader's
+        // track) is checked like any other, with the tight corridor, since the track may run
+        // through water narrower than the full corridor.
+        if avoid_toward.is_none() && behavior == BehaviorKind::Follow {
+            let tight = self.params.tight_corridor(
+                self.params.obstacle_safety,
+                self.view.nearest_distance(pose.position),
+            );
+            let free = self
                 .view
-                .sector_ranges(&layout, &pose, half_width, max_range);
-            let request = PlanRequest {
-                heading: pose.heading,
+                .range_along(pose.position, command.heading, tight, max_range);
+            if free < self.params.obstacle_safety.min(max_range) {
+                avoid_toward = Some(command.heading);
+                behavior = BehaviorKind::AvoidObstacle;
+            }
+        }
+        if let Some(goal_heading) = avoid_toward {
+            let request = SteerRequest {
+                pose,
+                speed: observation.speed,
+                command_speed: command.speed.max(self.params.avoid_min_speed),
                 goal_heading,
-                sector_ranges: ranges,
-                safety_distance: self.params.obstacle_safety,
+                safety: self.params.obstacle_safety,
+                tight_safety: self.params.obstacle_safety,
+                max_range,
             };
-            match self.planner.plan(&request) {
-                Ok(choice) => {
-                    let turns = turns.get_or_insert_with(|| {
-                        TurnCheck::new(&pose, observation.speed, self.view.points(), &turn_limits)
-                    });
-                    command.heading = self.turnable(turns, observation.speed, choice.heading);
+            match steer(
+                &mut self.planner,
+                &mut self.view,
+                &self.params,
+                &request,
+                &mut self.terms,
+            ) {
+                Steer::Clear(heading) | Steer::Tight(heading) => {
+                    command.heading = heading;
                     // The target on the leader's circle lies along the decision heading; how far
                     // away it is sets the speed. Steering needs way on, hence the floor.
-                    let to_go = avoidance_target(
-                        leader.position,
-                        pose.position,
-                        choice.heading,
-                        slot.distance,
-                    )
-                    .map_or(along, |t| if t.along > 0.0 { t.along } else { along });
+                    let to_go =
+                        avoidance_target(leader.position, pose.position, heading, slot.distance)
+                            .map_or(along, |t| if t.along > 0.0 { t.along } else { along });
                     command.speed = self
                         .params
                         .clamp_speed(leader_speed + self.params.speed_gain * to_go)
                         .max(self.params.avoid_min_speed);
                 }
-                Err(_) => {
-                    command = Command {
-                        speed: self.params.avoid_min_speed,
-                        heading: most_open(self.planner.sector_terms(), pose.heading),
-                    };
+                Steer::Trapped { heading, speed } => {
+                    command = Command { speed, heading };
                     status = PilotStatus::NoAdmissibleHeading;
                 }
             }
@@ -435,7 +420,7 @@ impl Pilot for FollowerPilot {
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {
-        self.planner.sector_terms()
+        &self.terms
     }
 
     fn known_vehicles(&self) -> &[DVec2] {

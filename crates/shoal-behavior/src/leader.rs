@@ -4,14 +4,48 @@
 
 use std::sync::Arc;
 
-use shoal_formation::{Formation, FormationKind};
-use shoal_geom::{DVec2, passes_between};
-use shoal_planner::{LocalPlanner, PlanRequest, SectorPlanner, SectorTerms};
+use shoal_formation::{Formation, FormationKind, virtual_target};
+use shoal_geom::{DVec2, Pose, passes_between};
+use shoal_planner::{SectorPlanner, SectorTerms};
 
 use crate::config::{BehaviorError, BehaviorParams};
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
+use crate::steering::{Steer, SteerRequest, steer};
 use crate::view::ObstacleView;
-use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
+use crate::{
+    BehaviorKind, Command, Decision, FailureKind, Observation, Pilot, PilotFailure, PilotStatus,
+};
+
+/// Whether the leader is still closing on its goal: the best distance so far, and when it last
+/// came down by `min_progress`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Progress {
+    best_m: f64,
+    since_s: f64,
+}
+
+impl Progress {
+    /// Updates with the distance to the goal at `now`; `paused_s` is time not to count (the
+    /// leader waiting for its column). Returns how long it has gone without progress, s.
+    fn update(&mut self, now: f64, distance: f64, min_progress: f64, paused_s: f64) -> f64 {
+        self.since_s += paused_s;
+        if distance <= self.best_m - min_progress || !self.best_m.is_finite() {
+            self.best_m = distance;
+            self.since_s = now;
+        }
+        now - self.since_s
+    }
+}
+
+/// A passage narrower than the group can take, seen on the way to the goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct NarrowPassage {
+    width_m: f64,
+    seen_at: DVec2,
+    seen_s: f64,
+    /// The leader's distance to the goal when it saw it, m.
+    goal_distance_m: f64,
+}
 
 /// Who the leader is, where it goes, and which formations it chooses between.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,6 +76,14 @@ pub struct LeaderPilot {
     min_compressible_width: f64,
     last_obstacle_s: f64,
     arrived: bool,
+    /// When the current formation was commanded, s.
+    commanded_s: f64,
+    /// The previous decision's time, s.
+    last_decision_s: Option<f64>,
+    progress: Progress,
+    too_narrow: Option<NarrowPassage>,
+    /// The sector terms of the plan behind the latest avoidance decision.
+    terms: Vec<SectorTerms>,
 }
 
 impl LeaderPilot {
@@ -83,6 +125,14 @@ impl LeaderPilot {
             min_compressible_width,
             last_obstacle_s: f64::NEG_INFINITY,
             arrived: false,
+            commanded_s: 0.0,
+            last_decision_s: None,
+            progress: Progress {
+                best_m: f64::INFINITY,
+                since_s: 0.0,
+            },
+            too_narrow: None,
+            terms: Vec::new(),
             setup,
             params,
         })
@@ -108,6 +158,42 @@ impl LeaderPilot {
         }
     }
 
+    /// The distance the leader keeps from obstacles in tight water: the inline safety distance
+    /// in the column, D_min otherwise (its enlarged safety distance is for open water, where the
+    /// followers fly beside it).
+    pub fn tight_safety(&self) -> f64 {
+        if self.current.kind() == FormationKind::Inline {
+            self.params.inline_safety
+        } else {
+            self.params.obstacle_safety
+        }
+    }
+
+    /// The narrowest passage the group can take: the leader's tight corridor in the narrow
+    /// formation (a lone vehicle's: its own), m.
+    pub fn narrowest_passage(&self) -> f64 {
+        let safety = if self.narrow.kind() == FormationKind::Inline {
+            self.params.inline_safety
+        } else {
+            self.params.obstacle_safety
+        };
+        self.params.narrowest_passage(safety)
+    }
+
+    /// Whether every follower is near its slot of the current formation (ids 1..=n use slots
+    /// 0..n, as the scenario numbers them).
+    fn column_formed(&self, now: f64, pose: &Pose) -> bool {
+        let slots = self.current.slots();
+        let tolerance = self.params.established_tolerance;
+        (0..slots.len()).all(|k| {
+            let id = k + 1;
+            let target = virtual_target(pose, &slots[k]).position;
+            self.roster
+                .members(now)
+                .any(|(from, p)| from == id && p.distance(target) <= tolerance)
+        })
+    }
+
     /// The narrowest gap between two perceived obstacles that `heading` passes between, if any.
     fn narrowest_gap(&self, observation: &Observation<'_>, heading: f64) -> Option<f64> {
         let origin = observation.pose.position;
@@ -125,9 +211,10 @@ impl LeaderPilot {
         narrowest
     }
 
-    fn switch_to(&mut self, formation: Arc<Formation>) {
+    fn switch_to(&mut self, formation: Arc<Formation>, now: f64) {
         self.current = formation;
         self.formation_seq += 1;
+        self.commanded_s = now;
     }
 }
 
@@ -159,6 +246,18 @@ impl Pilot for LeaderPilot {
         if rho <= self.params.arrival_radius {
             self.arrived = true;
         }
+        let interval = self.last_decision_s.map_or(0.0, |t| (now - t).max(0.0));
+        self.last_decision_s = Some(now);
+        // Waiting for the column before a narrow passage: slow, and not counted as a stall.
+        let waiting = !Arc::ptr_eq(&self.current, &self.original)
+            && now - self.commanded_s < self.params.column_wait_s
+            && !self.column_formed(now, &pose);
+        let stalled_s = self.progress.update(
+            now,
+            rho,
+            self.params.min_progress,
+            if waiting { interval } else { 0.0 },
+        );
         let (command, behavior, status) = if self.arrived {
             (
                 Command {
@@ -170,9 +269,14 @@ impl Pilot for LeaderPilot {
             )
         } else {
             let goal_heading = shoal_geom::heading_of(to_goal);
-            // Constant speed, except for the approach to the final goal.
-            let speed = self.params.leader_speed
-                * (rho / (4.0 * self.params.arrival_radius)).clamp(0.3, 1.0);
+            // Constant speed, except for the approach to the final goal and while the column
+            // forms before a narrow passage.
+            let speed = if waiting {
+                self.params.column_speed
+            } else {
+                self.params.leader_speed
+                    * (rho / (4.0 * self.params.arrival_radius)).clamp(0.3, 1.0)
+            };
             let range_to_goal =
                 self.view
                     .range_along(pose.position, goal_heading, half_width, max_range);
@@ -190,37 +294,81 @@ impl Pilot for LeaderPilot {
                     PilotStatus::Underway,
                 )
             } else {
-                let safety = self.safety_distance();
-                let layout = self.planner.layout();
-                let ranges = self
-                    .view
-                    .sector_ranges(&layout, &pose, half_width, max_range);
-                let request = PlanRequest {
-                    heading: pose.heading,
+                // A passage on the way to the goal narrower than the group can take.
+                if let Some(width_m) = self
+                    .narrowest_gap(observation, goal_heading)
+                    .filter(|&gap| gap < self.narrowest_passage())
+                {
+                    // The sighting nearest the goal is the passage the way depends on.
+                    let stale = now - 2.0 * self.params.progress_window_s;
+                    if self
+                        .too_narrow
+                        .is_none_or(|n| rho < n.goal_distance_m || n.seen_s < stale)
+                    {
+                        self.too_narrow = Some(NarrowPassage {
+                            width_m,
+                            seen_at: pose.position,
+                            seen_s: now,
+                            goal_distance_m: rho,
+                        });
+                    }
+                }
+                let request = SteerRequest {
+                    pose,
+                    speed: observation.speed,
+                    command_speed: speed,
                     goal_heading,
-                    sector_ranges: ranges,
-                    safety_distance: safety,
+                    safety: self.safety_distance(),
+                    tight_safety: self.tight_safety(),
+                    max_range,
                 };
-                match self.planner.plan(&request) {
-                    Ok(choice) => (
-                        Command {
-                            speed,
-                            heading: choice.heading,
-                        },
+                match steer(
+                    &mut self.planner,
+                    &mut self.view,
+                    &self.params,
+                    &request,
+                    &mut self.terms,
+                ) {
+                    Steer::Clear(heading) | Steer::Tight(heading) => (
+                        Command { speed, heading },
                         BehaviorKind::AvoidObstacle,
                         PilotStatus::Underway,
                     ),
-                    Err(_) => {
-                        let heading = most_open(self.planner.sector_terms(), pose.heading);
-                        let speed = self.params.min_speed;
-                        (
-                            Command { speed, heading },
-                            BehaviorKind::AvoidObstacle,
-                            PilotStatus::NoAdmissibleHeading,
-                        )
-                    }
+                    Steer::Trapped { heading, speed } => (
+                        Command { speed, heading },
+                        BehaviorKind::AvoidObstacle,
+                        PilotStatus::NoAdmissibleHeading,
+                    ),
                 }
             }
+        };
+        // No progress for the window: a passage too narrow on the way, if one was seen in it,
+        // else a local minimum. The vehicle holds.
+        let (command, status) = if !self.arrived && stalled_s >= self.params.progress_window_s {
+            // The passage was seen while the leader closed on it, so up to a window before the
+            // stall began.
+            let since = now - stalled_s - self.params.progress_window_s;
+            let failure = match self.too_narrow.filter(|n| n.seen_s >= since) {
+                Some(n) => PilotFailure {
+                    kind: FailureKind::PassageTooNarrow,
+                    at: n.seen_at,
+                    width_m: Some(n.width_m),
+                },
+                None => PilotFailure {
+                    kind: FailureKind::NoProgress,
+                    at: pose.position,
+                    width_m: None,
+                },
+            };
+            (
+                Command {
+                    speed: 0.0,
+                    heading: pose.heading,
+                },
+                PilotStatus::Failed(failure),
+            )
+        } else {
+            (command, status)
         };
 
         if !self.arrived {
@@ -229,10 +377,10 @@ impl Pilot for LeaderPilot {
                     .narrowest_gap(observation, command.heading)
                     .is_some_and(|gap| gap < self.min_compressible_width)
                 {
-                    self.switch_to(self.narrow.clone());
+                    self.switch_to(self.narrow.clone(), now);
                 }
             } else if now - self.last_obstacle_s >= self.params.recover_after_s {
-                self.switch_to(self.original.clone());
+                self.switch_to(self.original.clone(), now);
             }
         }
 
@@ -256,7 +404,7 @@ impl Pilot for LeaderPilot {
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {
-        self.planner.sector_terms()
+        &self.terms
     }
 
     fn known_vehicles(&self) -> &[DVec2] {

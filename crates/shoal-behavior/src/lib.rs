@@ -15,6 +15,7 @@ mod follower;
 mod leader;
 mod message;
 mod separation;
+mod steering;
 pub mod testing;
 mod view;
 
@@ -110,6 +111,45 @@ pub enum PilotStatus {
     Waiting,
     /// A baseline's own failure mode (an APF local minimum, an RRT out of budget), by name.
     Stuck(&'static str),
+    /// The pilot has concluded it cannot reach its goal and says why and where; a simulator ends
+    /// the run at once. The command is safe (the vehicle slows down or holds).
+    Failed(PilotFailure),
+}
+
+/// Why a pilot gave up, and where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PilotFailure {
+    /// What went wrong.
+    pub kind: FailureKind,
+    /// Where (world frame, m): the vehicle's position when it concluded, or the passage's.
+    pub at: shoal_geom::DVec2,
+    /// The width of the passage that was too narrow, m, when that is the reason.
+    pub width_m: Option<f64>,
+}
+
+/// The ways the proposed method gives up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FailureKind {
+    /// The only way toward the goal is a passage narrower than the group can take (the narrow
+    /// formation's, or a lone vehicle's, narrowest passage), decided before entering it.
+    PassageTooNarrow,
+    /// The leader has stopped closing on the goal, and escaping along the obstacles' boundary
+    /// on both sides did not bring it closer (a local minimum it cannot leave).
+    NoProgress,
+    /// A follower is cut off from its group: far from its slot, not closing on it, and unable
+    /// to rejoin along the leader's track.
+    Lost,
+}
+
+impl FailureKind {
+    /// The outcome's name in tables and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::PassageTooNarrow => "passage_too_narrow",
+            Self::NoProgress => "no_progress",
+            Self::Lost => "follower_lost",
+        }
+    }
 }
 
 /// A pilot's answer at one decision tick.

@@ -96,6 +96,16 @@ impl Roster {
         );
     }
 
+    /// Each other vehicle's id and dead-reckoned position at `now_s`.
+    pub(crate) fn members(
+        &self,
+        now_s: f64,
+    ) -> impl Iterator<Item = (VehicleId, shoal_geom::DVec2)> + '_ {
+        self.latest
+            .iter()
+            .map(move |(id, t, s)| (*id, extrapolate(&s.pose, s.speed, now_s - t).position))
+    }
+
     /// Everyone's dead-reckoned position and reported velocity at `now_s`, except `me`, into
     /// `out`.
     pub(crate) fn neighbours(&self, now_s: f64, me: VehicleId, out: &mut Vec<Neighbour>) {

@@ -124,6 +124,16 @@ impl ObstacleView {
         &self.hull_ids
     }
 
+    /// The distance from `origin` to the nearest obstacle point, m (infinite when there is
+    /// none).
+    pub fn nearest_distance(&self, origin: DVec2) -> f64 {
+        self.points
+            .iter()
+            .map(|p| p.distance_squared(origin))
+            .fold(f64::INFINITY, f64::min)
+            .sqrt()
+    }
+
     /// Free travel along `heading` for a vehicle needing `half_width` of room, capped at
     /// `max_range`.
     pub fn range_along(&self, origin: DVec2, heading: f64, half_width: f64, max_range: f64) -> f64 {

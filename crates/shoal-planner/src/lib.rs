@@ -6,7 +6,7 @@ mod corridor;
 mod sector;
 
 pub use corridor::{corridor_range, corridor_ranges};
-pub use sector::{SectorPlanner, SectorPlannerConfig, SectorTerms};
+pub use sector::{Normalization, SectorPlanner, SectorPlannerConfig, SectorTerms};
 
 use shoal_geom::SonarError;
 

@@ -2,7 +2,10 @@
 //!
 //! - Goal(psi_i) = 180 - |psi_goal - psi_i| (degrees, the difference wrapped to [0, 180]);
 //! - Dist(psi_i) = (Ds - D_i) / Ds when D_i < Ds, else 0 (higher is riskier);
-//! - each normalised by its sum over the N sectors (a zero sum gives zero terms);
+//! - each normalised by its sum over the N sectors (a zero sum gives zero terms), as the paper
+//!   writes it ([`Normalization::Sum`]), or by its largest possible value, 180 and 1
+//!   ([`Normalization::Max`]), so that alpha and beta weigh comparable quantities (see
+//!   docs/algorithm.md, "The weights");
 //! - the chosen sector maximises alpha Goal_norm - beta Dist_norm over the admissible sectors
 //!   (D_i >= the safety distance); the risk term counts against, see docs/algorithm.md.
 //!
@@ -15,6 +18,22 @@ use std::sync::{Mutex, OnceLock, PoisonError};
 use shoal_geom::{SectorLayout, angle_diff, wrap_angle};
 
 use crate::{HeadingChoice, LocalPlanner, PlanFailure, PlanRequest, PlannerError};
+
+/// How the two terms are normalised before they are weighed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Normalization {
+    /// By their sums over the N sectors, as the paper writes it. The goal term then varies by
+    /// about 1/(50 N) between neighbouring sectors while the risk term of a sector is its share
+    /// of the total risk, so the risk term decides alone unless alpha/beta is in the tens, and
+    /// a slight risk in one sector weighs as much as a great one in many.
+    #[default]
+    Sum,
+    /// By their largest possible values (Goal by 180, Dist by 1): the score is
+    /// alpha (1 - deviation/180 deg) - beta risk, the same scale at every decision, so the
+    /// weights trade goal deviation against risk directly (alpha = beta = 1: 18 deg of
+    /// deviation weigh as much as 0.1 of risk).
+    Max,
+}
 
 /// Parameters of the sector evaluation (the paper's Table 3 names alpha, beta and Ds).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +48,8 @@ pub struct SectorPlannerConfig {
     pub beta: f64,
     /// Ds: ranges below this count as risk, m (typical 30).
     pub risk_distance: f64,
+    /// How Goal and Dist are normalised.
+    pub normalization: Normalization,
 }
 
 impl Default for SectorPlannerConfig {
@@ -39,6 +60,7 @@ impl Default for SectorPlannerConfig {
             alpha: 1.0,
             beta: 1.0,
             risk_distance: 30.0,
+            normalization: Normalization::Sum,
         }
     }
 }
@@ -54,9 +76,9 @@ pub struct SectorTerms {
     pub goal: f64,
     /// Dist(psi_i), in [0, 1].
     pub dist: f64,
-    /// Goal normalised over the sectors.
+    /// Goal normalised (over the sectors, or by 180).
     pub goal_norm: f64,
-    /// Dist normalised over the sectors.
+    /// Dist normalised (over the sectors, or by 1).
     pub dist_norm: f64,
     /// alpha Goal_norm - beta Dist_norm.
     pub score: f64,
@@ -76,6 +98,7 @@ pub struct SectorPlanner {
     alpha: f64,
     beta: f64,
     risk_distance: f64,
+    normalization: Normalization,
     bearings: Vec<f64>,
     /// Goal(psi_i), Dist(psi_i) and D_i of the latest plan, per sector.
     goal: Vec<f64>,
@@ -107,6 +130,7 @@ impl Clone for SectorPlanner {
             alpha: self.alpha,
             beta: self.beta,
             risk_distance: self.risk_distance,
+            normalization: self.normalization,
             bearings: self.bearings.clone(),
             goal: self.goal.clone(),
             dist: self.dist.clone(),
@@ -140,6 +164,7 @@ impl SectorPlanner {
             alpha: config.alpha,
             beta: config.beta,
             risk_distance: config.risk_distance,
+            normalization: config.normalization,
             bearings,
             goal: vec![0.0; n],
             dist: vec![0.0; n],
@@ -247,7 +272,14 @@ impl LocalPlanner for SectorPlanner {
             goal_sum += *goal;
             dist_sum += *dist;
         }
-        let (goal_scale, dist_scale) = (scale(self.alpha, goal_sum), scale(self.beta, dist_sum));
+        let (inv_goal, inv_dist) = match self.normalization {
+            Normalization::Sum => (scale(1.0, goal_sum), scale(1.0, dist_sum)),
+            Normalization::Max => (1.0 / 180.0, 1.0),
+        };
+        let (goal_scale, dist_scale) = match self.normalization {
+            Normalization::Sum => (scale(self.alpha, goal_sum), scale(self.beta, dist_sum)),
+            Normalization::Max => (self.alpha * inv_goal, self.beta),
+        };
         // One scan port to starboard; a sector replaces the best only on a strict win, so an
         // exact tie keeps the port-most. The cheap score test filters before the full one.
         let mut best: Option<(usize, f64)> = None;
@@ -273,8 +305,8 @@ impl LocalPlanner for SectorPlanner {
             safety_distance: request.safety_distance,
             goal_scale,
             dist_scale,
-            inv_goal_sum: scale(1.0, goal_sum),
-            inv_dist_sum: scale(1.0, dist_sum),
+            inv_goal_sum: inv_goal,
+            inv_dist_sum: inv_dist,
         };
         if let Some(old) = self.terms.take() {
             *self.spare.get_mut().unwrap_or_else(PoisonError::into_inner) = old;

@@ -59,7 +59,8 @@ pub struct Metrics {
     pub algorithm: String,
     /// The seed.
     pub seed: u64,
-    /// How the run ended (`reached`, `collision`, `timeout`, `no_admissible_heading`, `stuck`).
+    /// How the run ended (`reached`, `collision`, `timeout`, `no_admissible_heading`, `stuck`,
+    /// `passage_too_narrow`, `no_progress`, `follower_lost`).
     pub outcome: String,
     /// The outcome in words (who, with what, when).
     pub outcome_detail: String,
@@ -180,6 +181,21 @@ impl Metrics {
                 reason,
             } => {
                 format!("vehicle {vehicle} was stuck ({reason}) at t = {time_s:.1} s")
+            }
+            Outcome::Failed {
+                time_s,
+                vehicle,
+                failure,
+            } => {
+                let width = failure
+                    .width_m
+                    .map_or(String::new(), |w| format!(", {w:.1} m wide"));
+                format!(
+                    "vehicle {vehicle} gave up ({}) at ({:.1}, {:.1}){width}, t = {time_s:.1} s",
+                    failure.kind.name(),
+                    failure.at.x,
+                    failure.at.y
+                )
             }
             Outcome::Timeout { time_s } => {
                 format!("the duration ({time_s:.0} s) passed before every vehicle arrived")

@@ -81,6 +81,16 @@ pub enum Outcome {
         /// The pilot's name for the failure.
         reason: &'static str,
     },
+    /// A pilot concluded it cannot reach its goal (a passage too narrow for the group, no
+    /// progress, a follower cut off), and said where.
+    Failed {
+        /// When, s.
+        time_s: f64,
+        /// Which vehicle.
+        vehicle: usize,
+        /// Why, and where.
+        failure: shoal_behavior::PilotFailure,
+    },
     /// The scenario's duration passed first.
     Timeout {
         /// The duration, s.
@@ -96,6 +106,7 @@ impl Outcome {
             Self::Collision { .. } => "collision",
             Self::NoAdmissibleHeading { .. } => "no_admissible_heading",
             Self::Stuck { .. } => "stuck",
+            Self::Failed { failure, .. } => failure.kind.name(),
             Self::Timeout { .. } => "timeout",
         }
     }
@@ -107,6 +118,7 @@ impl Outcome {
             | Self::Collision { time_s, .. }
             | Self::NoAdmissibleHeading { time_s, .. }
             | Self::Stuck { time_s, .. }
+            | Self::Failed { time_s, .. }
             | Self::Timeout { time_s } => time_s,
         }
     }
@@ -553,6 +565,15 @@ impl<'s> Simulation<'s> {
                         with: Contact::Vehicle(j),
                     });
                 }
+            }
+        }
+        for (i, agent) in self.agents.iter().enumerate() {
+            if let PilotStatus::Failed(failure) = agent.decision.status {
+                return Some(Outcome::Failed {
+                    time_s: t,
+                    vehicle: i,
+                    failure,
+                });
             }
         }
         let trapped_after = self.scenario.trapped_after_s;

@@ -39,6 +39,8 @@ fn fields_positive() -> Vec<(&'static str, Setter)> {
         ("turning_radius", |p, v| p.turning_radius = v),
         ("speed_rate", |p, v| p.speed_rate = v),
         ("separation_horizon_s", |p, v| p.separation_horizon_s = v),
+        ("progress_window_s", |p, v| p.progress_window_s = v),
+        ("column_speed", |p, v| p.column_speed = v),
     ]
 }
 
@@ -49,6 +51,10 @@ fn fields_non_negative() -> Vec<(&'static str, Setter)> {
         ("recover_after_s", |p, v| p.recover_after_s = v),
         ("lookahead", |p, v| p.lookahead = v),
         ("clearance_margin", |p, v| p.clearance_margin = v),
+        ("tight_margin", |p, v| p.tight_margin = v),
+        ("tight_detour_deg", |p, v| p.tight_detour_deg = v),
+        ("min_progress", |p, v| p.min_progress = v),
+        ("column_wait_s", |p, v| p.column_wait_s = v),
     ]
 }
 

@@ -342,9 +342,11 @@ fn boxed_in_reports_no_admissible_heading_without_panicking() {
     let d = t.decision;
     assert_eq!(d.status, PilotStatus::NoAdmissibleHeading);
     assert_sane(&d.command, &params);
-    assert_eq!(d.command.speed, params.min_speed);
+    // Walls 15 m away leave the tight corridor (10.2 m) less than 5 m of free travel: the
+    // leader stops rather than creep toward them.
+    assert_eq!(d.command.speed, 0.0);
     let terms = pilot.sector_terms();
-    assert!(terms.iter().all(|s| !s.admissible && s.range < 30.0));
+    assert!(terms.iter().all(|s| !s.admissible && s.range < 5.0));
     // The way out is the most open sector.
     let widest = terms.iter().map(|s| s.range).fold(0.0, f64::max);
     let chosen = terms

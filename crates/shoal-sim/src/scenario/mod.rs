@@ -641,6 +641,10 @@ impl Scenario {
                 alpha: b.alpha,
                 beta: b.beta,
                 risk_distance: b.risk_distance,
+                normalization: match b.normalization {
+                    raw::RawNormalization::Sum => shoal_behavior::planner::Normalization::Sum,
+                    raw::RawNormalization::Max => shoal_behavior::planner::Normalization::Max,
+                },
             },
             leader_speed: b.leader_speed,
             min_speed: b.min_speed,
@@ -661,6 +665,12 @@ impl Scenario {
             turning_radius: b.turning_radius,
             speed_rate: b.speed_rate,
             separation_horizon_s: b.separation_horizon_s,
+            tight_margin: b.tight_margin,
+            tight_detour_deg: b.tight_detour_deg,
+            progress_window_s: b.progress_window_s,
+            min_progress: b.min_progress,
+            column_wait_s: b.column_wait_s,
+            column_speed: b.column_speed,
         }
         .validate()
         .map_err(|e| {

@@ -292,6 +292,16 @@ impl Default for RawPerception {
     }
 }
 
+/// How the planner normalises its goal and risk terms (`shoal_planner::Normalization`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+pub enum RawNormalization {
+    /// By their sums over the sectors, as the paper writes it.
+    Sum,
+    /// By their largest possible values (180 and 1): the default.
+    #[default]
+    Max,
+}
+
 /// The behaviour parameters; see `shoal_behavior::BehaviorParams` for each one's meaning.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
@@ -299,6 +309,7 @@ impl Default for RawPerception {
 pub struct RawBehavior {
     pub alpha: f64,
     pub beta: f64,
+    pub normalization: RawNormalization,
     pub risk_distance: f64,
     pub leader_speed: f64,
     pub min_speed: f64,
@@ -321,6 +332,12 @@ pub struct RawBehavior {
     pub separation_horizon_s: f64,
     /// Formation deviation below which the formation counts as recovered, m (7.5 in the paper).
     pub recovery_threshold: f64,
+    pub tight_margin: f64,
+    pub tight_detour_deg: f64,
+    pub progress_window_s: f64,
+    pub min_progress: f64,
+    pub column_wait_s: f64,
+    pub column_speed: f64,
 }
 
 impl Default for RawBehavior {
@@ -329,6 +346,10 @@ impl Default for RawBehavior {
         Self {
             alpha: d.planner.alpha,
             beta: d.planner.beta,
+            normalization: match d.planner.normalization {
+                shoal_behavior::planner::Normalization::Sum => RawNormalization::Sum,
+                shoal_behavior::planner::Normalization::Max => RawNormalization::Max,
+            },
             risk_distance: d.planner.risk_distance,
             leader_speed: d.leader_speed,
             min_speed: d.min_speed,
@@ -350,6 +371,12 @@ impl Default for RawBehavior {
             speed_rate: d.speed_rate,
             separation_horizon_s: d.separation_horizon_s,
             recovery_threshold: 7.5,
+            tight_margin: d.tight_margin,
+            tight_detour_deg: d.tight_detour_deg,
+            progress_window_s: d.progress_window_s,
+            min_progress: d.min_progress,
+            column_wait_s: d.column_wait_s,
+            column_speed: d.column_speed,
         }
     }
 }

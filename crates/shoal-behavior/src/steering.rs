@@ -1,0 +1,204 @@
+//! Around obstacles, as the leader and the followers both do it: the paper's sector planner on
+//! the full clearance corridor; tight water (the safety distance and a small margin) where that
+//! finds nothing or turns far from the goal; the turn the vehicle needs to come round to the
+//! chosen heading; and, with no admissible heading at all, a command that never closes on an
+//! obstacle nearer than the safety distance.
+
+use shoal_geom::{Pose, angle_diff};
+use shoal_planner::{LocalPlanner, PlanRequest, SectorPlanner, SectorTerms};
+
+use crate::Command;
+use crate::config::BehaviorParams;
+use crate::leader::most_open;
+use crate::separation::TurnCheck;
+use crate::view::ObstacleView;
+
+/// With no admissible heading, a vehicle keeps moving (slowly) only where its tight corridor
+/// leaves at least this much free travel along the chosen heading, m...
+const TRAPPED_ROOM_AHEAD: f64 = 5.0;
+/// ... and this much along its current heading, which it keeps while it turns, m.
+const TRAPPED_ROOM_NOW: f64 = 2.0;
+
+/// What a vehicle needs to steer round obstacles at one decision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SteerRequest {
+    /// Its pose.
+    pub(crate) pose: Pose,
+    /// Its speed, m/s (for the turn it can make).
+    pub(crate) speed: f64,
+    /// The speed it will be commanded, m/s (for the predicted turn).
+    pub(crate) command_speed: f64,
+    /// Where it would go without obstacles, rad.
+    pub(crate) goal_heading: f64,
+    /// The safety distance with the full corridor (the leader's enlarged one in the original
+    /// formation), m.
+    pub(crate) safety: f64,
+    /// The safety distance in tight water, m.
+    pub(crate) tight_safety: f64,
+    /// The sonar's range, m.
+    pub(crate) max_range: f64,
+}
+
+/// How a vehicle steers around obstacles at one decision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Steer {
+    /// The planner's heading with the full clearance corridor.
+    Clear(f64),
+    /// The planner's heading with the tight corridor, where no heading keeps the full corridor
+    /// or the full corridor's best turns far from the goal.
+    Tight(f64),
+    /// No heading is admissible even in tight water: the most open sector, slowly, or a stop
+    /// where even that sector or the current heading has no room.
+    Trapped {
+        /// The most open sector's heading, rad.
+        heading: f64,
+        /// The minimum speed, or 0.
+        speed: f64,
+    },
+}
+
+/// Plans around the `view`'s obstacles for `request` (see the module's description).
+pub(crate) fn steer(
+    planner: &mut SectorPlanner,
+    view: &mut ObstacleView,
+    params: &BehaviorParams,
+    request: &SteerRequest,
+    terms_out: &mut Vec<SectorTerms>,
+) -> Steer {
+    let steer = steer_planned(planner, view, params, request, terms_out);
+    if terms_out.is_empty() {
+        terms_out.extend_from_slice(planner.sector_terms());
+    }
+    steer
+}
+
+/// [`steer`]; `terms_out` is left empty when the planner's latest terms are the deciding ones.
+fn steer_planned(
+    planner: &mut SectorPlanner,
+    view: &mut ObstacleView,
+    params: &BehaviorParams,
+    request: &SteerRequest,
+    terms_out: &mut Vec<SectorTerms>,
+) -> Steer {
+    terms_out.clear();
+    let pose = request.pose;
+    let layout = planner.layout();
+    let normal = params.corridor_half_width();
+    let tight = params.tight_corridor(request.tight_safety, view.nearest_distance(pose.position));
+    let plan = |view: &mut ObstacleView, planner: &mut SectorPlanner, half_width, safety| {
+        let ranges = view.sector_ranges(&layout, &pose, half_width, request.max_range);
+        let plan_request = PlanRequest {
+            heading: pose.heading,
+            goal_heading: request.goal_heading,
+            sector_ranges: ranges,
+            safety_distance: safety,
+        };
+        planner.plan(&plan_request)
+    };
+    let turn_limits = |clearance: f64| {
+        let mut limits = params.separation_limits(params.min_speed);
+        limits.clearance = clearance;
+        limits
+    };
+    let full = plan(view, planner, normal, request.safety);
+    // Tight water is looked at when the full corridor finds nothing, or when its best heading
+    // turns well away from the goal; it is taken when its own best heading is nearer the goal
+    // by more than the detour angle (a passage toward the goal beats going round it; a slightly
+    // shorter way past an obstacle does not beat keeping the margin).
+    let detour = params.tight_detour_deg.to_radians();
+    let deviation = |h: f64| angle_diff(h, request.goal_heading).abs();
+    if let Ok(c) = &full
+        && deviation(c.heading) <= detour
+    {
+        let mut turns = TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(normal));
+        return Steer::Clear(turnable(
+            planner.sector_terms(),
+            &mut turns,
+            request,
+            c.heading,
+        ));
+    }
+    if full.is_ok() {
+        terms_out.extend_from_slice(planner.sector_terms());
+    }
+    match (full, plan(view, planner, tight, request.tight_safety)) {
+        (Ok(c), Ok(t)) if deviation(c.heading) <= deviation(t.heading) + detour => {
+            let mut turns =
+                TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(normal));
+            Steer::Clear(turnable(terms_out, &mut turns, request, c.heading))
+        }
+        (_, Ok(t)) => {
+            terms_out.clear();
+            let mut turns =
+                TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(tight));
+            Steer::Tight(turnable(
+                planner.sector_terms(),
+                &mut turns,
+                request,
+                t.heading,
+            ))
+        }
+        (Ok(c), Err(_)) => {
+            let mut turns =
+                TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(normal));
+            Steer::Clear(turnable(terms_out, &mut turns, request, c.heading))
+        }
+        (Err(_), Err(_)) => {
+            terms_out.clear();
+            trapped(planner.sector_terms(), &layout, &pose, params)
+        }
+    }
+}
+
+/// The planner's `decision` heading, unless the turn the vehicle needs to come round to it
+/// would take it inside the corridor; then the best-scoring admissible sector whose turn does
+/// not (the planner's own heading if none does).
+fn turnable(
+    terms: &[SectorTerms],
+    turns: &mut TurnCheck,
+    request: &SteerRequest,
+    decision: f64,
+) -> f64 {
+    let mut clear = |heading: f64| {
+        turns.clear(Command {
+            speed: request.command_speed,
+            heading,
+        })
+    };
+    if clear(decision) {
+        return decision;
+    }
+    let mut ranked: Vec<&SectorTerms> = terms.iter().filter(|t| t.admissible).collect();
+    ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
+    ranked
+        .into_iter()
+        .map(|t| t.heading)
+        .find(|&h| clear(h))
+        .unwrap_or(decision)
+}
+
+/// No admissible heading even in tight water: never toward what is nearer than the safety
+/// distance. The most open sector, at minimum speed, only where its tight corridor has room and
+/// the current heading too; else a stop.
+fn trapped(
+    terms: &[SectorTerms],
+    layout: &shoal_geom::SectorLayout,
+    pose: &Pose,
+    params: &BehaviorParams,
+) -> Steer {
+    let heading = most_open(terms, pose.heading);
+    let room_ahead = terms.iter().map(|t| t.range).fold(0.0, f64::max);
+    let n = terms.len();
+    let room_now = if n > 0 {
+        let i = layout.sector_of_bearing(0.0).unwrap_or(n / 2).min(n - 1);
+        terms[i].range
+    } else {
+        0.0
+    };
+    let speed = if room_ahead >= TRAPPED_ROOM_AHEAD && room_now >= TRAPPED_ROOM_NOW {
+        params.min_speed
+    } else {
+        0.0
+    };
+    Steer::Trapped { heading, speed }
+}
