@@ -106,11 +106,23 @@ pub struct BehaviorParams {
     /// the goal beats going round it, a slightly shorter way past an obstacle does not beat
     /// keeping the margin.
     pub tight_detour_deg: f64,
+    /// In tight water a heading is admissible only with this much free travel beyond the
+    /// safety distance, m (typical 8: most of the way a REMUS 100 coasts from 1 m/s, about
+    /// 9 m, while it also turns away), so a vehicle that cannot turn round can still stop short
+    /// of what is ahead. More makes the narrowest passage harder to enter: a vehicle off the
+    /// channel's centre line finds no sector heading with that much free travel.
+    pub tight_stop_m: f64,
+    /// Speed in tight water, m/s (typical 1.0): slower than V_l, so the vehicle steers within
+    /// its small margin and stops within `tight_stop_m`.
+    pub tight_speed: f64,
     /// The leader has made no progress when its distance to the goal has not come down by
     /// `min_progress` in this long, s (typical 120: at 1.5 m/s, 180 m of travel).
     pub progress_window_s: f64,
     /// Progress, m (typical 10).
     pub min_progress: f64,
+    /// Escaping a local minimum along the boundary of what it perceives, the leader travels at
+    /// most this far on each side before it tries the other or gives up, m (typical 1000).
+    pub escape_budget_m: f64,
     /// The leader slows down before a narrow passage until the column has formed behind it, but
     /// no longer than this, s (typical 60).
     pub column_wait_s: f64,
@@ -151,8 +163,11 @@ impl Default for BehaviorParams {
             separation_horizon_s: 25.0,
             tight_margin: 0.2,
             tight_detour_deg: 30.0,
+            tight_stop_m: 8.0,
+            tight_speed: 1.0,
             progress_window_s: 120.0,
             min_progress: 10.0,
+            escape_budget_m: 1000.0,
             column_wait_s: 60.0,
             column_speed: 1.0,
         }
@@ -238,6 +253,8 @@ impl BehaviorParams {
             ("separation_horizon_s", self.separation_horizon_s),
             ("progress_window_s", self.progress_window_s),
             ("column_speed", self.column_speed),
+            ("escape_budget_m", self.escape_budget_m),
+            ("tight_speed", self.tight_speed),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -256,6 +273,7 @@ impl BehaviorParams {
             ("clearance_margin", self.clearance_margin),
             ("tight_margin", self.tight_margin),
             ("tight_detour_deg", self.tight_detour_deg),
+            ("tight_stop_m", self.tight_stop_m),
             ("min_progress", self.min_progress),
             ("column_wait_s", self.column_wait_s),
         ];
@@ -279,6 +297,13 @@ impl BehaviorParams {
             return Err(BehaviorError::Parameter {
                 field: "avoid_min_speed",
                 value: self.avoid_min_speed,
+                expected: "no more than max_speed",
+            });
+        }
+        if self.tight_speed > self.max_speed {
+            return Err(BehaviorError::Parameter {
+                field: "tight_speed",
+                value: self.tight_speed,
                 expected: "no more than max_speed",
             });
         }

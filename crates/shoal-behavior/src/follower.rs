@@ -14,7 +14,7 @@ use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
 use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart};
-use crate::steering::{Steer, SteerRequest, steer};
+use crate::steering::{SIDE_MEMORY_S, Steer, SteerRequest, side_of, steer};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -54,6 +54,12 @@ pub struct FollowerPilot {
     trajectory: VecDeque<DVec2>,
     /// The sector terms of the plan behind the latest avoidance decision.
     terms: Vec<SectorTerms>,
+    /// This follower's place in the column the leader last commanded, if it is one.
+    column_rank: Option<usize>,
+    /// A formation command arrived whose column place is still to be worked out.
+    rank_pending: bool,
+    /// When the vehicle last avoided, and on which side of its goal heading.
+    avoid_side: Option<(f64, f64)>,
 }
 
 impl FollowerPilot {
@@ -76,6 +82,9 @@ impl FollowerPilot {
             arrived: false,
             trajectory: VecDeque::new(),
             terms: Vec::new(),
+            column_rank: None,
+            rank_pending: false,
+            avoid_side: None,
         })
     }
 
@@ -105,6 +114,7 @@ impl FollowerPilot {
                 {
                     self.reforming = true;
                     self.established = false;
+                    self.rank_pending = true;
                 }
                 self.seen_seq = Some(broadcast.formation_seq);
                 let p = broadcast.pose.position;
@@ -125,6 +135,22 @@ impl FollowerPilot {
                 self.roster.absorb(message.from, message.sent_at_s, *state)
             }
         }
+    }
+
+    /// This follower's place among the followers along the leader's heading (0 = nearest the
+    /// leader), from the positions it knows; ties go by id.
+    fn rank_along(&self, now: f64, pose: &Pose, leader: &Pose) -> usize {
+        let dir = heading_vector(leader.heading);
+        let along = |p: DVec2| (p - leader.position).dot(dir);
+        let mine = along(pose.position);
+        self.roster
+            .members(now)
+            .filter(|(id, _)| *id != self.setup.leader && *id != self.setup.id)
+            .filter(|&(id, p)| {
+                let a = along(p);
+                a > mine || (a == mine && id < self.setup.id)
+            })
+            .count()
     }
 
     /// Following (§2.4-4): drop the trajectory points already passed, aim at the point one
@@ -205,15 +231,27 @@ impl Pilot for FollowerPilot {
             return waiting;
         };
         let formation = broadcast.formation.clone();
-        let Some(slot) = formation.slots().get(self.setup.slot).copied() else {
-            return waiting;
-        };
         let leader_speed = if broadcast.arrived {
             0.0
         } else {
             broadcast.speed
         };
         let leader = extrapolate(&broadcast.pose, leader_speed, now - sent_at);
+        // A column is taken in the order the followers are in along the leader's heading when
+        // it is commanded, so nobody has to overtake anybody in narrow water.
+        if self.rank_pending {
+            self.rank_pending = false;
+            self.column_rank = (formation.kind() == FormationKind::Inline)
+                .then(|| self.rank_along(now, &pose, &leader))
+                .filter(|&r| r < formation.slots().len());
+        }
+        let slot_index = match (formation.kind(), self.column_rank) {
+            (FormationKind::Inline, Some(rank)) => rank,
+            _ => self.setup.slot,
+        };
+        let Some(slot) = formation.slots().get(slot_index).copied() else {
+            return waiting;
+        };
         let target = virtual_target(&leader, &slot).position;
         let to_target = target - pose.position;
         let rho = to_target.length();
@@ -365,15 +403,26 @@ impl Pilot for FollowerPilot {
                 safety: self.params.obstacle_safety,
                 tight_safety: self.params.obstacle_safety,
                 max_range,
+                side: self
+                    .avoid_side
+                    .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
+                    .map(|(_, s)| s),
             };
-            match steer(
+            let steered = steer(
                 &mut self.planner,
                 &mut self.view,
                 &self.params,
                 &request,
                 &mut self.terms,
-            ) {
-                Steer::Clear(heading) | Steer::Tight(heading) => {
+            );
+            if let Steer::Clear(h) | Steer::Tight(h) = steered {
+                let side = side_of(h, request.goal_heading);
+                if side != 0.0 {
+                    self.avoid_side = Some((now, side));
+                }
+            }
+            match steered {
+                steered @ (Steer::Clear(heading) | Steer::Tight(heading)) => {
                     command.heading = heading;
                     // The target on the leader's circle lies along the decision heading; how far
                     // away it is sets the speed. Steering needs way on, hence the floor.
@@ -384,6 +433,9 @@ impl Pilot for FollowerPilot {
                         .params
                         .clamp_speed(leader_speed + self.params.speed_gain * to_go)
                         .max(self.params.avoid_min_speed);
+                    if matches!(steered, Steer::Tight(_)) {
+                        command.speed = command.speed.min(self.params.tight_speed);
+                    }
                 }
                 Steer::Trapped { heading, speed } => {
                     command = Command { speed, heading };

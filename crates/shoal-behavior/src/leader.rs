@@ -9,12 +9,17 @@ use shoal_geom::{DVec2, Pose, passes_between};
 use shoal_planner::{SectorPlanner, SectorTerms};
 
 use crate::config::{BehaviorError, BehaviorParams};
+use crate::escape::Escape;
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
-use crate::steering::{Steer, SteerRequest, steer};
+use crate::steering::{SIDE_MEMORY_S, Steer, SteerRequest, side_of, steer};
 use crate::view::ObstacleView;
 use crate::{
     BehaviorKind, Command, Decision, FailureKind, Observation, Pilot, PilotFailure, PilotStatus,
 };
+
+/// Following a boundary, the leader keeps this much beyond its corridor and half its
+/// formation's width from it, m.
+const BOUNDARY_EXTRA_M: f64 = 4.0;
 
 /// Whether the leader is still closing on its goal: the best distance so far, and when it last
 /// came down by `min_progress`.
@@ -84,6 +89,14 @@ pub struct LeaderPilot {
     too_narrow: Option<NarrowPassage>,
     /// The sector terms of the plan behind the latest avoidance decision.
     terms: Vec<SectorTerms>,
+    /// When the vehicle last avoided, and on which side of its goal heading.
+    avoid_side: Option<(f64, f64)>,
+    /// The escape from a local minimum under way, if any.
+    escape: Option<Escape>,
+    /// Why the leader gave up, once it has.
+    failure: Option<PilotFailure>,
+    /// Since when the leader has found no admissible heading, s.
+    trapped_since_s: Option<f64>,
 }
 
 impl LeaderPilot {
@@ -133,6 +146,10 @@ impl LeaderPilot {
             },
             too_narrow: None,
             terms: Vec::new(),
+            avoid_side: None,
+            escape: None,
+            failure: None,
+            trapped_since_s: None,
             setup,
             params,
         })
@@ -180,17 +197,21 @@ impl LeaderPilot {
         self.params.narrowest_passage(safety)
     }
 
-    /// Whether every follower is near its slot of the current formation (ids 1..=n use slots
-    /// 0..n, as the scenario numbers them).
+    /// Whether every slot of the current formation has a follower near it.
     fn column_formed(&self, now: f64, pose: &Pose) -> bool {
-        let slots = self.current.slots();
         let tolerance = self.params.established_tolerance;
-        (0..slots.len()).all(|k| {
-            let id = k + 1;
-            let target = virtual_target(pose, &slots[k]).position;
-            self.roster
-                .members(now)
-                .any(|(from, p)| from == id && p.distance(target) <= tolerance)
+        let mut free: Vec<DVec2> = self.roster.members(now).map(|(_, p)| p).collect();
+        // Each slot taken by a follower of its own (the followers choose their places in a
+        // column by their order, so any follower may fill any slot).
+        self.current.slots().iter().all(|slot| {
+            let target = virtual_target(pose, slot).position;
+            match free.iter().position(|p| p.distance(target) <= tolerance) {
+                Some(i) => {
+                    free.swap_remove(i);
+                    true
+                }
+                None => false,
+            }
         })
     }
 
@@ -209,6 +230,61 @@ impl LeaderPilot {
             }
         }
         narrowest
+    }
+
+    /// The escape's state machine: a stall begins one (unless a passage too narrow for the
+    /// group lies on the way: then the leader gives up, before entering it); the way to the
+    /// goal clear again, nearer than where it began, ends it; a loop or an exhausted budget
+    /// tries the other side, then gives up.
+    fn update_escape(&mut self, now: f64, pose: &Pose, rho: f64, goal_clear: bool, stalled_s: f64) {
+        if self.failure.is_some() {
+            return;
+        }
+        // Trapped (no admissible heading) through half a window: the boundary leads nowhere.
+        let trapped_long = self
+            .trapped_since_s
+            .is_some_and(|t| now - t >= 0.5 * self.params.progress_window_s);
+        match &mut self.escape {
+            Some(e) => {
+                e.advance(pose.position);
+                if goal_clear && rho < e.start_goal_m - self.params.min_progress {
+                    self.escape = None;
+                    self.progress = Progress {
+                        best_m: rho,
+                        since_s: now,
+                    };
+                } else if trapped_long || e.failed(pose.position, self.params.escape_budget_m) {
+                    self.trapped_since_s = None;
+                    if e.second_side {
+                        self.failure = Some(PilotFailure {
+                            kind: FailureKind::NoProgress,
+                            at: pose.position,
+                            width_m: None,
+                        });
+                    } else {
+                        *e = Escape::new(-e.boundary_side, pose.position, rho, true);
+                    }
+                }
+            }
+            None if stalled_s >= self.params.progress_window_s => {
+                // The passage was seen while the leader closed on it, so up to a window before
+                // the stall began.
+                let since = now - stalled_s - self.params.progress_window_s;
+                if let Some(n) = self.too_narrow.filter(|n| n.seen_s >= since) {
+                    self.failure = Some(PilotFailure {
+                        kind: FailureKind::PassageTooNarrow,
+                        at: n.seen_at,
+                        width_m: Some(n.width_m),
+                    });
+                } else {
+                    // Keep the boundary on the side away from which the leader has been
+                    // avoiding (it turned port of the goal: the obstacle is to starboard).
+                    let side = self.avoid_side.map_or(-1.0, |(_, s)| -s);
+                    self.escape = Some(Escape::new(side, pose.position, rho, false));
+                }
+            }
+            None => {}
+        }
     }
 
     fn switch_to(&mut self, formation: Arc<Formation>, now: f64) {
@@ -284,7 +360,14 @@ impl Pilot for LeaderPilot {
             // if the sonar reaches less far than the threshold.
             let clear = range_to_goal >= max_range
                 || range_to_goal >= self.params.leader_avoid_range.min(rho);
-            if clear {
+            self.update_escape(now, &pose, rho, clear, stalled_s);
+            let escape_heading = self.escape.map(|e| {
+                let desired = self.params.corridor_half_width()
+                    + 0.5 * self.current.lateral_extent()
+                    + BOUNDARY_EXTRA_M;
+                e.heading(&pose, self.view.points(), desired, desired + max_range)
+            });
+            if clear && escape_heading.is_none() {
                 (
                     Command {
                         speed,
@@ -317,20 +400,39 @@ impl Pilot for LeaderPilot {
                     pose,
                     speed: observation.speed,
                     command_speed: speed,
-                    goal_heading,
+                    goal_heading: escape_heading.unwrap_or(goal_heading),
                     safety: self.safety_distance(),
                     tight_safety: self.tight_safety(),
                     max_range,
+                    side: self
+                        .avoid_side
+                        .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
+                        .map(|(_, s)| s),
                 };
-                match steer(
+                let steered = steer(
                     &mut self.planner,
                     &mut self.view,
                     &self.params,
                     &request,
                     &mut self.terms,
-                ) {
-                    Steer::Clear(heading) | Steer::Tight(heading) => (
+                );
+                if let Steer::Clear(h) | Steer::Tight(h) = steered {
+                    let side = side_of(h, request.goal_heading);
+                    if side != 0.0 {
+                        self.avoid_side = Some((now, side));
+                    }
+                }
+                match steered {
+                    Steer::Clear(heading) => (
                         Command { speed, heading },
+                        BehaviorKind::AvoidObstacle,
+                        PilotStatus::Underway,
+                    ),
+                    Steer::Tight(heading) => (
+                        Command {
+                            speed: speed.min(self.params.tight_speed),
+                            heading,
+                        },
                         BehaviorKind::AvoidObstacle,
                         PilotStatus::Underway,
                     ),
@@ -342,33 +444,21 @@ impl Pilot for LeaderPilot {
                 }
             }
         };
-        // No progress for the window: a passage too narrow on the way, if one was seen in it,
-        // else a local minimum. The vehicle holds.
-        let (command, status) = if !self.arrived && stalled_s >= self.params.progress_window_s {
-            // The passage was seen while the leader closed on it, so up to a window before the
-            // stall began.
-            let since = now - stalled_s - self.params.progress_window_s;
-            let failure = match self.too_narrow.filter(|n| n.seen_s >= since) {
-                Some(n) => PilotFailure {
-                    kind: FailureKind::PassageTooNarrow,
-                    at: n.seen_at,
-                    width_m: Some(n.width_m),
-                },
-                None => PilotFailure {
-                    kind: FailureKind::NoProgress,
-                    at: pose.position,
-                    width_m: None,
-                },
-            };
-            (
+        self.trapped_since_s = if status == PilotStatus::NoAdmissibleHeading {
+            self.trapped_since_s.or(Some(now))
+        } else {
+            None
+        };
+        // Given up (a passage too narrow, or no way round on either side): the vehicle holds.
+        let (command, status) = match self.failure.filter(|_| !self.arrived) {
+            Some(failure) => (
                 Command {
                     speed: 0.0,
                     heading: pose.heading,
                 },
                 PilotStatus::Failed(failure),
-            )
-        } else {
-            (command, status)
+            ),
+            None => (command, status),
         };
 
         if !self.arrived {

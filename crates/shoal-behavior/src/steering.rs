@@ -37,6 +37,9 @@ pub(crate) struct SteerRequest {
     pub(crate) tight_safety: f64,
     /// The sonar's range, m.
     pub(crate) max_range: f64,
+    /// The side of the goal heading the vehicle has been avoiding on (+1 port, -1 starboard),
+    /// if it has.
+    pub(crate) side: Option<f64>,
 }
 
 /// How a vehicle steers around obstacles at one decision.
@@ -101,6 +104,7 @@ fn steer_planned(
         limits
     };
     let full = plan(view, planner, normal, request.safety);
+    if std::env::var("SHOAL_DEBUG").is_ok() { eprintln!("DBG p {:.2},{:.2} h {:.3} goal {:.3} full {:?} tight_r {:.2}", pose.position.x, pose.position.y, pose.heading, request.goal_heading, full.as_ref().map(|c| c.heading), tight); }
     // Tight water is looked at when the full corridor finds nothing, or when its best heading
     // turns well away from the goal; it is taken when its own best heading is nearer the goal
     // by more than the detour angle (a passage toward the goal beats going round it; a slightly
@@ -121,7 +125,10 @@ fn steer_planned(
     if full.is_ok() {
         terms_out.extend_from_slice(planner.sector_terms());
     }
-    match (full, plan(view, planner, tight, request.tight_safety)) {
+    // In tight water a vehicle cannot turn round: a heading is admissible only with room to
+    // stop in beyond the safety distance.
+    let tight_admissible = request.tight_safety + params.tight_stop_m;
+    match (full, plan(view, planner, tight, tight_admissible)) {
         (Ok(c), Ok(t)) if deviation(c.heading) <= deviation(t.heading) + detour => {
             let mut turns =
                 TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(normal));
@@ -150,15 +157,58 @@ fn steer_planned(
     }
 }
 
-/// The planner's `decision` heading, unless the turn the vehicle needs to come round to it
-/// would take it inside the corridor; then the best-scoring admissible sector whose turn does
-/// not (the planner's own heading if none does).
+/// A choice on the other side of the goal heading from the one the vehicle has been avoiding
+/// on is dropped for the best admissible sector on that side, if that one scores within this
+/// much of it (planner score units: about 9 deg of goal deviation with the `Max` normalisation):
+/// changing sides at every decision between two nearly equal ways round takes neither, and
+/// carries the vehicle straight on into what it is avoiding.
+const COMMIT_SCORE: f64 = 0.05;
+
+/// How long the side of an avoidance is remembered, s: past this the vehicle chooses afresh.
+pub(crate) const SIDE_MEMORY_S: f64 = 10.0;
+
+/// Which side of the goal heading `heading` lies on: +1 port, -1 starboard, 0 on it (within a
+/// degree).
+pub(crate) fn side_of(heading: f64, goal_heading: f64) -> f64 {
+    let d = angle_diff(heading, goal_heading);
+    if d.abs() < 1f64.to_radians() {
+        0.0
+    } else {
+        d.signum()
+    }
+}
+
+/// `decision`, or the best admissible sector on the vehicle's committed `side` of the goal
+/// heading when that scores nearly as well (see [`COMMIT_SCORE`]).
+fn committed(terms: &[SectorTerms], request: &SteerRequest, decision: f64) -> f64 {
+    let Some(side) = request.side.filter(|s| *s != 0.0) else {
+        return decision;
+    };
+    if side_of(decision, request.goal_heading) != -side {
+        return decision;
+    }
+    let score_of = |h: f64| terms.iter().find(|t| t.heading == h).map(|t| t.score);
+    let Some(score) = score_of(decision) else {
+        return decision;
+    };
+    terms
+        .iter()
+        .filter(|t| t.admissible && side_of(t.heading, request.goal_heading) == side)
+        .max_by(|a, b| a.score.total_cmp(&b.score))
+        .filter(|t| t.score >= score - COMMIT_SCORE)
+        .map_or(decision, |t| t.heading)
+}
+
+/// The planner's `decision` heading (kept on the committed side, see [`committed`]), unless
+/// the turn the vehicle needs to come round to it would take it inside the corridor; then the
+/// best-scoring admissible sector whose turn does not (the planner's own heading if none does).
 fn turnable(
     terms: &[SectorTerms],
     turns: &mut TurnCheck,
     request: &SteerRequest,
     decision: f64,
 ) -> f64 {
+    let decision = committed(terms, request, decision);
     let mut clear = |heading: f64| {
         turns.clear(Command {
             speed: request.command_speed,

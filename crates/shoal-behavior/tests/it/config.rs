@@ -41,6 +41,8 @@ fn fields_positive() -> Vec<(&'static str, Setter)> {
         ("separation_horizon_s", |p, v| p.separation_horizon_s = v),
         ("progress_window_s", |p, v| p.progress_window_s = v),
         ("column_speed", |p, v| p.column_speed = v),
+        ("escape_budget_m", |p, v| p.escape_budget_m = v),
+        ("tight_speed", |p, v| p.tight_speed = v),
     ]
 }
 
@@ -53,6 +55,7 @@ fn fields_non_negative() -> Vec<(&'static str, Setter)> {
         ("clearance_margin", |p, v| p.clearance_margin = v),
         ("tight_margin", |p, v| p.tight_margin = v),
         ("tight_detour_deg", |p, v| p.tight_detour_deg = v),
+        ("tight_stop_m", |p, v| p.tight_stop_m = v),
         ("min_progress", |p, v| p.min_progress = v),
         ("column_wait_s", |p, v| p.column_wait_s = v),
     ]

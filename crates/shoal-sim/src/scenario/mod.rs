@@ -667,8 +667,11 @@ impl Scenario {
             separation_horizon_s: b.separation_horizon_s,
             tight_margin: b.tight_margin,
             tight_detour_deg: b.tight_detour_deg,
+            tight_stop_m: b.tight_stop_m,
+            tight_speed: b.tight_speed,
             progress_window_s: b.progress_window_s,
             min_progress: b.min_progress,
+            escape_budget_m: b.escape_budget_m,
             column_wait_s: b.column_wait_s,
             column_speed: b.column_speed,
         }

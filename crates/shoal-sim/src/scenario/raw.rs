@@ -334,8 +334,11 @@ pub struct RawBehavior {
     pub recovery_threshold: f64,
     pub tight_margin: f64,
     pub tight_detour_deg: f64,
+    pub tight_stop_m: f64,
+    pub tight_speed: f64,
     pub progress_window_s: f64,
     pub min_progress: f64,
+    pub escape_budget_m: f64,
     pub column_wait_s: f64,
     pub column_speed: f64,
 }
@@ -373,8 +376,11 @@ impl Default for RawBehavior {
             recovery_threshold: 7.5,
             tight_margin: d.tight_margin,
             tight_detour_deg: d.tight_detour_deg,
+            tight_stop_m: d.tight_stop_m,
+            tight_speed: d.tight_speed,
             progress_window_s: d.progress_window_s,
             min_progress: d.min_progress,
+            escape_budget_m: d.escape_budget_m,
             column_wait_s: d.column_wait_s,
             column_speed: d.column_speed,
         }
