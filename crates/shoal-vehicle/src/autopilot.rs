@@ -1,8 +1,10 @@
 //! The autopilot: a PID on surge speed and a PID on heading, turning (speed, heading) setpoints
-//! into actuator commands.
+//! into actuator commands; given a current estimate, it steers a course over ground instead,
+//! turning the course into a heading through the current triangle.
 
-use shoal_geom::angle_diff;
+use shoal_geom::{DVec2, angle_diff};
 
+use crate::drift::{CrabLimits, CurrentTriangle, DriftEstimate};
 use crate::error::{ParamError, finite, non_negative};
 use crate::state::{ActuatorCommand, TimeStep, VehicleState};
 
@@ -116,6 +118,8 @@ pub struct AutopilotGains {
     pub speed_feedforward: f64,
     /// Heading PID (output: rudder angle, rad).
     pub heading: PidGains,
+    /// Bounds of the drift compensation (course control).
+    pub crab: CrabLimits,
 }
 
 impl AutopilotGains {
@@ -138,6 +142,7 @@ impl AutopilotGains {
                 output_min: -rudder_max,
                 output_max: rudder_max,
             },
+            crab: CrabLimits::remus100(),
         }
     }
 
@@ -160,6 +165,7 @@ impl AutopilotGains {
                 output_min: -rudder_max,
                 output_max: rudder_max,
             },
+            crab: CrabLimits::remus100(),
         }
     }
 
@@ -168,6 +174,7 @@ impl AutopilotGains {
         self.speed.validate()?;
         non_negative("speed_feedforward", self.speed_feedforward)?;
         self.heading.validate()?;
+        self.crab.validate()?;
         Ok(())
     }
 }
@@ -175,12 +182,18 @@ impl AutopilotGains {
 /// Speed and heading autopilot. Holds the two integrators and the last measured speed (for the
 /// speed loop's derivative on measurement); the heading loop's derivative is the measured yaw
 /// rate.
+///
+/// [`Autopilot::update`] steers a heading; [`Autopilot::update_course`] steers a course over
+/// ground, with the heading from the current triangle and the caller's current estimate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Autopilot {
     speed: Pid,
     heading: Pid,
     speed_feedforward: f64,
     last_speed: Option<f64>,
+    triangle: CurrentTriangle,
+    /// The crab angle of the latest course update, rad.
+    crab_angle: f64,
 }
 
 impl Autopilot {
@@ -192,6 +205,8 @@ impl Autopilot {
             heading: Pid::new(gains.heading)?,
             speed_feedforward: gains.speed_feedforward,
             last_speed: None,
+            triangle: CurrentTriangle::new(gains.crab)?,
+            crab_angle: 0.0,
         })
     }
 
@@ -200,6 +215,7 @@ impl Autopilot {
         self.speed.reset();
         self.heading.reset();
         self.last_speed = None;
+        self.crab_angle = 0.0;
     }
 
     /// The speed loop.
@@ -210,6 +226,48 @@ impl Autopilot {
     /// The heading loop.
     pub fn heading_pid(&self) -> &Pid {
         &self.heading
+    }
+
+    /// The current triangle the course updates are solved with.
+    pub fn current_triangle(&self) -> &CurrentTriangle {
+        &self.triangle
+    }
+
+    /// The crab angle (course minus heading setpoint) of the latest
+    /// [`Autopilot::update_course`], rad; 0 in still water.
+    pub fn crab_angle(&self) -> f64 {
+        self.crab_angle
+    }
+
+    /// The actuator command that drives `state` toward surge `speed` (m/s) along `course` over
+    /// ground (rad): the heading setpoint is the course less the crab angle that `drift`'s
+    /// current calls for (see [`CurrentTriangle`]), bounded. With no current estimated it is the
+    /// course itself, unchanged, and the command is [`Autopilot::update`]'s to the bit.
+    ///
+    /// A course needs way on: with a speed setpoint of 0 or less (or non-finite, "stop") no
+    /// heading makes one good, and a crab would only turn a drifting vehicle, so the direction
+    /// is steered as a heading. A non-finite course means "hold the current heading", as in
+    /// [`Autopilot::update`].
+    pub fn update_course(
+        &mut self,
+        speed: f64,
+        course: f64,
+        state: &VehicleState,
+        drift: &DriftEstimate,
+        dt: TimeStep,
+    ) -> ActuatorCommand {
+        let under_way = speed > 0.0 && course.is_finite();
+        let heading = if under_way && drift.current_in_world != DVec2::ZERO {
+            let crab =
+                self.triangle
+                    .crab_angle(course, drift.current_in_world, drift.speed_through_water);
+            self.crab_angle = crab;
+            shoal_geom::wrap_angle(course - crab)
+        } else {
+            self.crab_angle = 0.0;
+            course
+        };
+        self.update(speed, heading, state, dt)
     }
 
     /// The actuator command that drives `state` toward surge `speed` (m/s) and `heading` (rad,

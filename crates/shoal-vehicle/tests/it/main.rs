@@ -2,6 +2,7 @@
 
 mod autopilot;
 mod current;
+mod drift;
 mod dynamics;
 mod params;
 mod properties;
