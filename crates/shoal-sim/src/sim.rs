@@ -1,8 +1,10 @@
 //! The tick loop (paper Fig. 8, once per vehicle): sense (sonar on the true world, other vehicles
 //! included) → perceive (hull memory) → pilot decides → comms → autopilot → vehicle dynamics,
-//! each at its own rate, in a fixed order, deterministic for a scenario and seed. Ground-truth
-//! contact is checked after every dynamics step. Observers see every tick; outputs and metrics
-//! are observers, not edits to the loop.
+//! each at its own rate, in a fixed order, deterministic for a scenario and seed. A pilot's
+//! direction is steered as a course over ground: each vehicle estimates the current from what
+//! its Doppler log would read (over ground and through the water) and its autopilot crabs into
+//! it. Ground-truth contact is checked after every dynamics step. Observers see every tick;
+//! outputs and metrics are observers, not edits to the loop.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -10,8 +12,8 @@ use shoal_behavior::formation::FormationKind;
 use shoal_behavior::{BehaviorKind, Command, Decision, Message, Observation, Pilot, PilotStatus};
 use shoal_geom::{DVec2, HullMemory, Pose, Scan, Sonar, VehicleHull, World};
 use shoal_vehicle::{
-    ActuatorCommand, Autopilot, AutopilotGains, BodyVelocity, Current, Fossen3Dof, Kinematic,
-    TimeStep, Vehicle, VehicleState,
+    ActuatorCommand, Autopilot, AutopilotGains, BodyVelocity, Current, CurrentEstimator,
+    DvlReading, Fossen3Dof, Kinematic, TimeStep, Vehicle, VehicleState,
 };
 
 use crate::comms::Comms;
@@ -194,6 +196,8 @@ impl Fleet {
 struct Agent {
     pilot: Box<dyn Pilot>,
     autopilot: Autopilot,
+    /// The vehicle's own estimate of the current, from its Doppler log's two modes.
+    current_estimator: CurrentEstimator,
     memory: HullMemory,
     scan: Scan,
     inbox: Vec<Message>,
@@ -216,6 +220,9 @@ pub struct Simulation<'s> {
     commands: Vec<ActuatorCommand>,
     comms: Comms,
     current: Current,
+    /// The current's velocity over the latest dynamics step, world frame, m/s: the water the
+    /// vehicles' states were reached in.
+    current_velocity: DVec2,
     sonar_rng: ChaCha8Rng,
     comms_rng: ChaCha8Rng,
     current_rng: ChaCha8Rng,
@@ -278,6 +285,7 @@ impl<'s> Simulation<'s> {
             agents.push(Agent {
                 pilot,
                 autopilot: Autopilot::new(gains)?,
+                current_estimator: CurrentEstimator::default(),
                 memory: HullMemory::new(scenario.perception)?,
                 scan: Scan::default(),
                 inbox: Vec::new(),
@@ -304,6 +312,7 @@ impl<'s> Simulation<'s> {
             commands: Vec::with_capacity(agents.len()),
             fleet,
             current: scenario.current,
+            current_velocity: scenario.current.velocity(),
             sonar_rng: seeded(scenario.seed, 1),
             comms_rng: seeded(scenario.seed, 2),
             current_rng: seeded(scenario.seed, 3),
@@ -357,14 +366,24 @@ impl<'s> Simulation<'s> {
             self.observe(observer, t, true, decide);
         }
         let dt = s.dt;
+        // The water each vehicle's state was reached in is what its log's water track measured
+        // the state against.
+        let water_in_world = self.current_velocity;
         self.current.step(&mut self.current_rng, dt);
         let current = self.current.velocity();
+        self.current_velocity = current;
         self.commands.clear();
         for (i, agent) in self.agents.iter_mut().enumerate() {
-            self.commands.push(agent.autopilot.update(
+            let vehicle = self.fleet.get(i);
+            let state = vehicle.state();
+            let heading = vehicle.heading_vector();
+            let reading = DvlReading::perfect(state, heading, water_in_world);
+            let drift = agent.current_estimator.update(heading, &reading, dt);
+            self.commands.push(agent.autopilot.update_course(
                 agent.decision.command.speed,
                 agent.decision.command.heading,
-                self.fleet.get(i).state(),
+                state,
+                &drift,
                 dt,
             ));
         }

@@ -1,6 +1,7 @@
-//! Integration tests of shoal-sim: the bundled scenarios' acceptance, scenario errors and
-//! determinism.
+//! Integration tests of shoal-sim: the bundled scenarios' acceptance, scenario errors,
+//! determinism, and the bundled scenarios in a current.
 
+mod currents;
 mod determinism;
 mod errors;
 mod overrides;
@@ -8,7 +9,7 @@ mod scenarios;
 
 use std::path::{Path, PathBuf};
 
-use shoal_sim::{Metrics, Recording, Scenario, proposed_pilots, run};
+use shoal_sim::{Metrics, Override, Recording, Scenario, proposed_pilots, run};
 
 pub(crate) fn scenario_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -17,7 +18,17 @@ pub(crate) fn scenario_path(name: &str) -> PathBuf {
 }
 
 pub(crate) fn run_bundled(name: &str) -> (Scenario, Recording, Metrics) {
-    let scenario = Scenario::load(&scenario_path(name)).unwrap_or_else(|e| panic!("{e}"));
+    run_bundled_with(name, &[])
+}
+
+/// [`run_bundled`] with `--set` overrides (`PATH=VALUE`).
+pub(crate) fn run_bundled_with(name: &str, overrides: &[&str]) -> (Scenario, Recording, Metrics) {
+    let overrides: Vec<Override> = overrides
+        .iter()
+        .map(|o| o.parse().unwrap_or_else(|e| panic!("{o}: {e}")))
+        .collect();
+    let scenario =
+        Scenario::load_with(&scenario_path(name), &overrides).unwrap_or_else(|e| panic!("{e}"));
     let recording = run(&scenario, proposed_pilots(&scenario).unwrap()).unwrap();
     let metrics = Metrics::new(&scenario, "proposed", &recording, None);
     (scenario, recording, metrics)
