@@ -104,7 +104,6 @@ fn steer_planned(
         limits
     };
     let full = plan(view, planner, normal, request.safety);
-    if std::env::var("SHOAL_DEBUG").is_ok() { eprintln!("DBG p {:.2},{:.2} h {:.3} goal {:.3} full {:?} tight_r {:.2}", pose.position.x, pose.position.y, pose.heading, request.goal_heading, full.as_ref().map(|c| c.heading), tight); }
     // Tight water is looked at when the full corridor finds nothing, or when its best heading
     // turns well away from the goal; it is taken when its own best heading is nearer the goal
     // by more than the detour angle (a passage toward the goal beats going round it; a slightly
