@@ -142,6 +142,7 @@ impl ApfFormationPilot {
             body: MessageBody::Leader(LeaderBroadcast {
                 pose,
                 speed: if self.arrived { 0.0 } else { observation.speed },
+                course: observation.course,
                 formation: self.formation.clone(),
                 formation_seq: 0,
                 arrived: self.arrived,

@@ -176,6 +176,7 @@ impl SplitPilot {
             body: MessageBody::Leader(LeaderBroadcast {
                 pose,
                 speed: if self.arrived { 0.0 } else { observation.speed },
+                course: observation.course,
                 formation: self.formation.clone(),
                 formation_seq: 0,
                 arrived: self.arrived,
@@ -190,7 +191,7 @@ impl SplitPilot {
         let waiting = Decision {
             command: Command {
                 speed: self.params.min_speed,
-                heading: pose.heading,
+                heading: observation.course,
             },
             behavior: BehaviorKind::Keep,
             status: PilotStatus::Waiting,
@@ -256,11 +257,11 @@ impl SplitPilot {
             }
         } else {
             // The slot is behind: hold heading and let it come up (never reverse).
-            let cos = (heading_of(to_target) - pose.heading).cos();
+            let cos = (heading_of(to_target) - observation.course).cos();
             Choice {
                 command: Command {
                     speed: self.params.clamp_speed(cos * rho),
-                    heading: pose.heading,
+                    heading: observation.course,
                 },
                 behavior: BehaviorKind::Keep,
                 status: PilotStatus::Underway,

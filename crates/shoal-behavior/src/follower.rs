@@ -58,6 +58,8 @@ pub struct FollowerPilot {
     column_rank: Option<usize>,
     /// A formation command arrived whose column place is still to be worked out.
     rank_pending: bool,
+    /// Where the leader was when it first said it had arrived.
+    arrived_leader: Option<Pose>,
     /// When the vehicle last avoided, and on which side of its goal heading.
     avoid_side: Option<(f64, f64)>,
 }
@@ -84,6 +86,7 @@ impl FollowerPilot {
             terms: Vec::new(),
             column_rank: None,
             rank_pending: false,
+            arrived_leader: None,
             avoid_side: None,
         })
     }
@@ -203,6 +206,14 @@ impl FollowerPilot {
     }
 }
 
+/// Whether `point` lies inside either circle a vehicle at `pose` turns on at `radius`.
+fn inside_turning_circle(pose: &Pose, point: DVec2, radius: f64) -> bool {
+    let port = DVec2::new(-pose.heading.sin(), pose.heading.cos()) * radius;
+    [pose.position + port, pose.position - port]
+        .iter()
+        .any(|centre| centre.distance(point) < radius)
+}
+
 impl Pilot for FollowerPilot {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
         let now = observation.time_s;
@@ -221,7 +232,7 @@ impl Pilot for FollowerPilot {
         let waiting = Decision {
             command: Command {
                 speed: self.params.min_speed,
-                heading: pose.heading,
+                heading: observation.course,
             },
             behavior: BehaviorKind::Keep,
             status: PilotStatus::Waiting,
@@ -236,7 +247,15 @@ impl Pilot for FollowerPilot {
         } else {
             broadcast.speed
         };
-        let leader = extrapolate(&broadcast.pose, leader_speed, now - sent_at);
+        // Once the leader has arrived, the slots are where it arrived: a current may carry the
+        // stopped leader off, the slots at the goal stay.
+        if broadcast.arrived && self.arrived_leader.is_none() {
+            self.arrived_leader = Some(broadcast.track_pose());
+        }
+        let leader = match self.arrived_leader {
+            Some(pose) => pose,
+            None => extrapolate(&broadcast.track_pose(), leader_speed, now - sent_at),
+        };
         // A column is taken in the order the followers are in along the leader's heading when
         // it is commanded, so nobody has to overtake anybody in narrow water.
         if self.rank_pending {
@@ -307,7 +326,15 @@ impl Pilot for FollowerPilot {
             self.params.lookahead
         };
         let aim = target + leader_dir * lookahead;
-        let target_heading = heading_of(aim - pose.position);
+        // A slot at rest inside one of the follower's turning circles cannot be turned onto: it
+        // would circle it for ever. It holds its course until the slot is outside them.
+        let target_heading = if broadcast.arrived
+            && inside_turning_circle(&pose, target, self.params.turning_radius)
+        {
+            observation.course
+        } else {
+            heading_of(aim - pose.position)
+        };
         // Signed along-track error: positive when the slot is ahead of the follower.
         let along = to_target.dot(leader_dir);
         let track_speed = self
@@ -358,21 +385,21 @@ impl Pilot for FollowerPilot {
             } else {
                 (toward_slot, BehaviorKind::MoveToGoal)
             }
-        } else if blocked(range(&self.view, pose.heading)) {
-            avoid_toward = Some(pose.heading);
+        } else if blocked(range(&self.view, observation.course)) {
+            avoid_toward = Some(observation.course);
             (
                 Command {
                     speed: track_speed,
-                    heading: pose.heading,
+                    heading: observation.course,
                 },
                 BehaviorKind::AvoidObstacle,
             )
         } else {
-            let cos = (heading_of(to_target) - pose.heading).cos();
+            let cos = (heading_of(to_target) - observation.course).cos();
             (
                 Command {
                     speed: self.params.clamp_speed(cos * rho),
-                    heading: pose.heading,
+                    heading: observation.course,
                 },
                 BehaviorKind::Keep,
             )

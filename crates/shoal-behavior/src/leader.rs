@@ -480,6 +480,7 @@ impl Pilot for LeaderPilot {
             body: MessageBody::Leader(LeaderBroadcast {
                 pose,
                 speed: if self.arrived { 0.0 } else { observation.speed },
+                course: observation.course,
                 formation: self.current.clone(),
                 formation_seq: self.formation_seq,
                 arrived: self.arrived,

@@ -41,6 +41,11 @@ pub struct Observation<'a> {
     pub pose: Pose,
     /// The vehicle's own surge speed, m/s.
     pub speed: f64,
+    /// The direction the vehicle makes good over ground, as its navigation estimates it (its
+    /// heading plus the crab angle its autopilot holds against the current it estimates), rad:
+    /// the heading itself in still water. What "hold the course" holds, since every commanded
+    /// direction is steered as a course over ground.
+    pub course: f64,
     /// The latest sonar ping.
     pub scan: &'a Scan,
     /// The perceived obstacles (the vehicle's hull memory); may include other vehicles, which

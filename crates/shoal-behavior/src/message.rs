@@ -39,6 +39,9 @@ pub struct LeaderBroadcast {
     pub pose: Pose,
     /// The leader's surge speed, m/s.
     pub speed: f64,
+    /// The direction the leader makes good over ground, rad (its heading in still water): the
+    /// formation's direction of travel, which its slots are laid out along.
+    pub course: f64,
     /// The commanded formation (shared, cheap to clone).
     pub formation: Arc<Formation>,
     /// Increments at every formation-change command, so a follower knows a command is new.
@@ -54,6 +57,17 @@ pub struct MemberState {
     pub pose: Pose,
     /// Its surge speed, m/s.
     pub speed: f64,
+}
+
+impl LeaderBroadcast {
+    /// The leader's position and direction of travel (its course over ground): the pose the
+    /// formation's slots are laid out from.
+    pub fn track_pose(&self) -> Pose {
+        Pose {
+            position: self.pose.position,
+            heading: self.course,
+        }
+    }
 }
 
 /// Where a vehicle that reported `pose` and `speed` `age_s` seconds ago is now, by dead

@@ -106,6 +106,7 @@ impl ScriptedLeader {
             body: MessageBody::Leader(LeaderBroadcast {
                 pose: self.pose_at(t),
                 speed: self.speed,
+                course: self.start.heading,
                 formation: self.formation.clone(),
                 formation_seq: self.formation_seq,
                 arrived: false,

@@ -463,6 +463,7 @@ impl<'s> Simulation<'s> {
                 time_s: t,
                 pose: state.pose,
                 speed: state.nu.u,
+                course: shoal_geom::wrap_angle(state.pose.heading + agent.autopilot.crab_angle()),
                 scan: &agent.scan,
                 hulls: agent.memory.hulls(),
                 inbox: &agent.inbox,

@@ -25,6 +25,7 @@ pub(crate) fn observe<'a>(
         time_s,
         pose,
         speed,
+        course: pose.heading,
         scan,
         hulls,
         inbox,

@@ -272,6 +272,7 @@ fn broadcast_at(
         body: MessageBody::Leader(LeaderBroadcast {
             pose,
             speed: if arrived { 0.0 } else { 1.5 },
+            course: pose.heading,
             formation: formation.clone(),
             formation_seq: seq,
             arrived,

@@ -102,6 +102,7 @@ pub(crate) fn tick(
         time_s: t,
         pose,
         speed,
+        course: pose.heading,
         scan: &scan,
         hulls: &hulls,
         inbox,
