@@ -2,6 +2,7 @@
 //! every field is known to be usable (two stages, like ripgrep's flags). Every error names the
 //! file, the line and column where RON gives one, the field, the value and the reason.
 
+pub mod generate;
 pub mod overrides;
 pub mod raw;
 
@@ -189,6 +190,9 @@ pub struct Scenario {
     pub origin: String,
     /// The `--set` overrides applied to the file, in order (the run's `--seed` last).
     pub overrides: Vec<Override>,
+    /// What `world.generator` laid out beside its obstacles (a channel's centre line, the grid
+    /// a field's path was opened on), for tests and tools; `None` without a generator.
+    pub generated: Option<generate::Layout>,
 }
 
 struct Checker<'a> {
@@ -410,6 +414,15 @@ impl Scenario {
         {
             parts.push("world.field");
         }
+        if self
+            .raw
+            .world
+            .generator
+            .as_ref()
+            .is_some_and(generate::follows_run_seed)
+        {
+            parts.push("world.generator");
+        }
         parts
     }
 
@@ -577,6 +590,46 @@ impl Scenario {
                 &obstacles,
             )?);
         }
+        let generated = match &raw.world.generator {
+            Some(generator) => {
+                if raw.world.field.is_some() {
+                    return Err(c.invalid(
+                        "world.generator",
+                        "Some(..)",
+                        "give either world.field or world.generator, not both",
+                    ));
+                }
+                let starts: Vec<(String, DVec2)> = vehicles
+                    .iter()
+                    .zip(&file_index)
+                    .map(|(v, &i)| (format!("vehicles[{i}].start"), v.start.position))
+                    .collect();
+                let around = generate::Surroundings {
+                    run_seed: raw.seed,
+                    starts: &starts,
+                    goal,
+                    listed: &obstacles,
+                    default_clearance_m: raw.behavior.inline_safety
+                        + hull_radius
+                        + generate::CLEARANCE_MARGIN_M,
+                    has_current: raw.current != RawCurrent::None,
+                };
+                let g =
+                    generate::generate(generator, &around).map_err(|e| ScenarioError::Invalid {
+                        origin: origin.to_string(),
+                        field: e.field,
+                        value: e.value,
+                        reason: e.reason,
+                    })?;
+                obstacles.extend(g.obstacles);
+                Some((g.layout, g.current))
+            }
+            None => None,
+        };
+        let (generated, generated_current) = match generated {
+            Some((layout, current)) => (Some(layout), current),
+            None => (None, None),
+        };
         let world = World::new(obstacles);
 
         for (v, &i) in vehicles.iter().zip(&file_index) {
@@ -696,7 +749,10 @@ impl Scenario {
         };
 
         let current = match raw.current {
-            RawCurrent::None => Ok(Current::none()),
+            RawCurrent::None => match generated_current {
+                Some(g) => Current::constant(g.speed_mps, g.direction),
+                None => Ok(Current::none()),
+            },
             RawCurrent::Constant {
                 speed,
                 direction_deg,
@@ -754,6 +810,7 @@ impl Scenario {
             raw,
             origin: origin.to_string(),
             overrides: Vec::new(),
+            generated,
         })
     }
 

@@ -121,6 +121,14 @@ pub fn apply_all(raw: RawScenario, overrides: &[Override]) -> Result<RawScenario
     overrides.iter().try_fold(raw, |raw, o| apply(&raw, o))
 }
 
+/// Fields the canonical text leaves out while they are `None` (so that adding them kept the
+/// hashes of the scenarios without them), as `(path of the section, field)`.
+const OMITTED_WHEN_NONE: &[(&str, &str)] = &[("world", "generator")];
+
+fn is_omitted_when_none(section: &str, field: &str) -> bool {
+    OMITTED_WHEN_NONE.contains(&(section, field))
+}
+
 /// One step of a path.
 #[derive(Debug, Clone, PartialEq)]
 enum Step {
@@ -262,9 +270,24 @@ fn splice(
             format!("`{at}`")
         };
         node = match (node, step) {
-            (Node::Struct { fields, .. }, Step::Field(f)) => {
+            (Node::Struct { fields, span, .. }, Step::Field(f)) => {
                 match fields.iter().find(|(name, _)| name == f) {
                     Some((_, child)) => child,
+                    None if is_omitted_when_none(&at, f) => {
+                        let whole = format!("{}{}{f}", at, if at.is_empty() { "" } else { "." });
+                        if k + 1 < path.len() {
+                            return Err(format!(
+                                "`{whole}` is None: give it whole first (e.g. --set {whole}=Some(..))"
+                            ));
+                        }
+                        // The field is left out of the canonical text while None: add it.
+                        let close = span.1 - 1;
+                        let comma = if fields.is_empty() { "" } else { "," };
+                        return Ok((
+                            format!("{}{comma}{f}:{value}{}", &text[..close], &text[close..]),
+                            Some("None".to_string()),
+                        ));
+                    }
                     None => {
                         let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
                         return Err(format!(

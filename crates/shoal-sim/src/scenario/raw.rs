@@ -100,6 +100,10 @@ pub struct RawWorld {
     pub obstacles: Vec<RawObstacle>,
     /// A seeded random field of cylinders.
     pub field: Option<RawField>,
+    /// A seeded procedural world (a channel, clutter, a mixed field): see `docs/generators.md`.
+    /// Left out of the canonical text when `None`, so scenarios without one keep their hash.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub generator: Option<RawGenerator>,
 }
 
 /// One obstacle.
@@ -411,4 +415,284 @@ pub enum RawCurrent {
         /// Largest deviation of the direction from its mean, degrees (typical 30).
         direction_max_deviation_deg: f64,
     },
+}
+
+/// A seeded procedural world, one family per variant; every field is in `docs/generators.md`
+/// with its unit, default and range. Each draws from its own `seed`, or from the run's seed
+/// when `seed_from_run` is `true` (then `seed` must be left out).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum RawGenerator {
+    /// A winding channel of sections from the leader's start toward the goal, with land beyond
+    /// its walls, so the channel is the only way through.
+    Channel {
+        /// Seed of the channel, independent of the run's seed (unless `seed_from_run`).
+        #[serde(default)]
+        seed: u64,
+        /// Take the seed from the run's seed (`--seed`, a sweep's repetitions).
+        #[serde(default)]
+        seed_from_run: bool,
+        /// How many sections, 1-64.
+        #[serde(default = "defaults::channel_sections")]
+        sections: usize,
+        /// Shortest section, m.
+        #[serde(default = "defaults::channel_length_min_m")]
+        length_min_m: f64,
+        /// Longest section, m.
+        #[serde(default = "defaults::channel_length_max_m")]
+        length_max_m: f64,
+        /// Narrowest width, m (at least twice the clearance).
+        #[serde(default = "defaults::channel_width_min_m")]
+        width_min_m: f64,
+        /// Widest width, m.
+        #[serde(default = "defaults::channel_width_max_m")]
+        width_max_m: f64,
+        /// Largest bend at a section's start, degrees (at most 30).
+        #[serde(default = "defaults::channel_max_bend_deg")]
+        max_bend_deg: f64,
+        /// Largest angle between a section and the line from the leader's start to the goal,
+        /// degrees (at most 60).
+        #[serde(default = "defaults::channel_max_heading_deg")]
+        max_heading_deg: f64,
+        /// Probability that a section starts with a new width (an abrupt step).
+        #[serde(default = "defaults::channel_step_probability")]
+        step_probability: f64,
+        /// Probability that a section's width changes linearly to a new width along it.
+        #[serde(default = "defaults::channel_taper_probability")]
+        taper_probability: f64,
+        /// Open water from the leader's start to the mouth, m.
+        #[serde(default = "defaults::channel_approach_m")]
+        approach_m: f64,
+        /// Least open water from the exit to the goal, along the line to the goal, m.
+        #[serde(default = "defaults::channel_departure_min_m")]
+        departure_min_m: f64,
+        /// How far the land reaches beyond the channel's outermost wall on either side, m.
+        #[serde(default = "defaults::channel_coast_m")]
+        coast_m: f64,
+        /// The land keeps this far from every vehicle's start and from the goal, m.
+        #[serde(default = "defaults::keep_clear_m")]
+        keep_clear_m: f64,
+        /// Radius of the disc that must fit everywhere along the centre line, m (default:
+        /// `behavior.inline_safety` + the hull's bounding radius + 0.5 m).
+        #[serde(default)]
+        clearance_m: Option<f64>,
+        /// A constant current drawn from the same seed (the scenario's `current` must then be
+        /// `None`).
+        #[serde(default)]
+        current: Option<RawGeneratedCurrent>,
+    },
+    /// Cylinders and rotated rectangles scattered in a box, sparse or dense.
+    Clutter {
+        /// Seed of the clutter, independent of the run's seed (unless `seed_from_run`).
+        #[serde(default)]
+        seed: u64,
+        /// Take the seed from the run's seed (`--seed`, a sweep's repetitions).
+        #[serde(default)]
+        seed_from_run: bool,
+        /// Lower-left corner of the box the obstacles' centres lie in, m.
+        box_min_m: RawPoint,
+        /// Upper-right corner of the box, m.
+        box_max_m: RawPoint,
+        /// How many obstacles (give this or `density_per_km2`).
+        #[serde(default)]
+        count: usize,
+        /// How many obstacles per square kilometre of the box (give this or `count`).
+        #[serde(default)]
+        density_per_km2: f64,
+        /// Smallest cylinder radius, m.
+        #[serde(default = "defaults::clutter_radius_min_m")]
+        radius_min_m: f64,
+        /// Largest cylinder radius, m.
+        #[serde(default = "defaults::clutter_radius_max_m")]
+        radius_max_m: f64,
+        /// Share of the obstacles that are rectangles (the rest are cylinders).
+        #[serde(default = "defaults::clutter_rect_fraction")]
+        rect_fraction: f64,
+        /// Shortest rectangle side, m.
+        #[serde(default = "defaults::clutter_rect_side_min_m")]
+        rect_side_min_m: f64,
+        /// Longest rectangle side, m.
+        #[serde(default = "defaults::clutter_rect_side_max_m")]
+        rect_side_max_m: f64,
+        /// Least gap between two obstacles' bounding circles, m.
+        #[serde(default)]
+        min_gap_m: f64,
+        /// Obstacles keep this far from every vehicle's start and from the goal, m.
+        #[serde(default = "defaults::keep_clear_m")]
+        keep_clear_m: f64,
+        /// Radius of the disc that must be able to travel from every start to the goal, m
+        /// (default: `behavior.inline_safety` + the hull's bounding radius + 0.5 m).
+        #[serde(default)]
+        clearance_m: Option<f64>,
+    },
+    /// Cylinders, rotated rectangles and irregular rocks (convex and concave), as in the
+    /// paper's complex scenes.
+    Mixed {
+        /// Seed of the field, independent of the run's seed (unless `seed_from_run`).
+        #[serde(default)]
+        seed: u64,
+        /// Take the seed from the run's seed (`--seed`, a sweep's repetitions).
+        #[serde(default)]
+        seed_from_run: bool,
+        /// Lower-left corner of the box the obstacles' centres lie in, m.
+        box_min_m: RawPoint,
+        /// Upper-right corner of the box, m.
+        box_max_m: RawPoint,
+        /// How many obstacles (give this or `density_per_km2`).
+        #[serde(default)]
+        count: usize,
+        /// How many obstacles per square kilometre of the box (give this or `count`).
+        #[serde(default)]
+        density_per_km2: f64,
+        /// Smallest cylinder radius, m.
+        #[serde(default = "defaults::mixed_radius_min_m")]
+        radius_min_m: f64,
+        /// Largest cylinder radius, m.
+        #[serde(default = "defaults::mixed_radius_max_m")]
+        radius_max_m: f64,
+        /// Share of the obstacles that are rectangles.
+        #[serde(default = "defaults::mixed_rect_fraction")]
+        rect_fraction: f64,
+        /// Shortest rectangle side, m.
+        #[serde(default = "defaults::mixed_rect_side_min_m")]
+        rect_side_min_m: f64,
+        /// Longest rectangle side, m.
+        #[serde(default = "defaults::mixed_rect_side_max_m")]
+        rect_side_max_m: f64,
+        /// Share of the obstacles that are rocks (the rest, after rectangles, are cylinders).
+        #[serde(default = "defaults::mixed_rock_fraction")]
+        rock_fraction: f64,
+        /// Smallest rock radius (its vertices' farthest distance from its centre), m.
+        #[serde(default = "defaults::mixed_rock_radius_min_m")]
+        rock_radius_min_m: f64,
+        /// Largest rock radius, m.
+        #[serde(default = "defaults::mixed_rock_radius_max_m")]
+        rock_radius_max_m: f64,
+        /// Fewest vertices of a rock, 5-32.
+        #[serde(default = "defaults::mixed_rock_vertices_min")]
+        rock_vertices_min: usize,
+        /// Most vertices of a rock, 5-32.
+        #[serde(default = "defaults::mixed_rock_vertices_max")]
+        rock_vertices_max: usize,
+        /// Share of the rocks that are concave (notched); the others are convex.
+        #[serde(default = "defaults::mixed_rock_concave_fraction")]
+        rock_concave_fraction: f64,
+        /// How deep a concave rock's notches reach, as a share of the way to its centre
+        /// (0 < depth <= 0.9).
+        #[serde(default = "defaults::mixed_rock_depth")]
+        rock_depth: f64,
+        /// Least gap between two obstacles' bounding circles, m.
+        #[serde(default)]
+        min_gap_m: f64,
+        /// Obstacles keep this far from every vehicle's start and from the goal, m.
+        #[serde(default = "defaults::keep_clear_m")]
+        keep_clear_m: f64,
+        /// Radius of the disc that must be able to travel from every start to the goal, m
+        /// (default: `behavior.inline_safety` + the hull's bounding radius + 0.5 m).
+        #[serde(default)]
+        clearance_m: Option<f64>,
+    },
+}
+
+/// A constant current a generator draws: a speed uniform in `[0, max_speed_mps]` and a
+/// direction uniform over the circle.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGeneratedCurrent {
+    /// Fastest speed drawn, m/s.
+    pub max_speed_mps: f64,
+}
+
+/// The generators' defaults, one function per field (serde names them by path).
+mod defaults {
+    pub(super) fn keep_clear_m() -> f64 {
+        30.0
+    }
+    pub(super) fn channel_sections() -> usize {
+        6
+    }
+    pub(super) fn channel_length_min_m() -> f64 {
+        80.0
+    }
+    pub(super) fn channel_length_max_m() -> f64 {
+        160.0
+    }
+    pub(super) fn channel_width_min_m() -> f64 {
+        25.0
+    }
+    pub(super) fn channel_width_max_m() -> f64 {
+        60.0
+    }
+    pub(super) fn channel_max_bend_deg() -> f64 {
+        20.0
+    }
+    pub(super) fn channel_max_heading_deg() -> f64 {
+        40.0
+    }
+    pub(super) fn channel_step_probability() -> f64 {
+        0.35
+    }
+    pub(super) fn channel_taper_probability() -> f64 {
+        0.35
+    }
+    pub(super) fn channel_approach_m() -> f64 {
+        150.0
+    }
+    pub(super) fn channel_departure_min_m() -> f64 {
+        150.0
+    }
+    pub(super) fn channel_coast_m() -> f64 {
+        400.0
+    }
+    pub(super) fn clutter_radius_min_m() -> f64 {
+        1.0
+    }
+    pub(super) fn clutter_radius_max_m() -> f64 {
+        3.0
+    }
+    pub(super) fn clutter_rect_fraction() -> f64 {
+        0.3
+    }
+    pub(super) fn clutter_rect_side_min_m() -> f64 {
+        2.0
+    }
+    pub(super) fn clutter_rect_side_max_m() -> f64 {
+        6.0
+    }
+    pub(super) fn mixed_radius_min_m() -> f64 {
+        4.0
+    }
+    pub(super) fn mixed_radius_max_m() -> f64 {
+        9.0
+    }
+    pub(super) fn mixed_rect_fraction() -> f64 {
+        0.3
+    }
+    pub(super) fn mixed_rect_side_min_m() -> f64 {
+        8.0
+    }
+    pub(super) fn mixed_rect_side_max_m() -> f64 {
+        30.0
+    }
+    pub(super) fn mixed_rock_fraction() -> f64 {
+        0.3
+    }
+    pub(super) fn mixed_rock_radius_min_m() -> f64 {
+        8.0
+    }
+    pub(super) fn mixed_rock_radius_max_m() -> f64 {
+        18.0
+    }
+    pub(super) fn mixed_rock_vertices_min() -> usize {
+        6
+    }
+    pub(super) fn mixed_rock_vertices_max() -> usize {
+        11
+    }
+    pub(super) fn mixed_rock_concave_fraction() -> f64 {
+        0.5
+    }
+    pub(super) fn mixed_rock_depth() -> f64 {
+        0.5
+    }
 }

@@ -1,8 +1,9 @@
-//! Integration tests of shoal-sim: the bundled scenarios' acceptance, scenario errors and
-//! determinism.
+//! Integration tests of shoal-sim: the bundled scenarios' acceptance, scenario errors,
+//! determinism and the world generators.
 
 mod determinism;
 mod errors;
+mod generators;
 mod overrides;
 mod scenarios;
 

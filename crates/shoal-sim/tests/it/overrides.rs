@@ -18,6 +18,13 @@ const BUNDLED: &[&str] = &[
     "single-discrete",
     "single-mixed",
     "single-seamount",
+    "gen-channel-triangle",
+    "gen-channel-current-triangle",
+    "gen-clutter-single",
+    "gen-clutter-triangle",
+    "gen-mixed-single",
+    "gen-mixed-triangle",
+    "gen-mixed-five",
 ];
 
 fn raw(name: &str) -> RawScenario {
