@@ -79,7 +79,8 @@ const MAX_BUCKETS: usize = 1 << 20;
 
 /// Why a generator's parameters were refused: the field as the file names it, the value found,
 /// and why (the scenario turns it into `ScenarioError::Invalid`).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{field} = {value}: {reason}")]
 pub struct GeneratorError {
     /// The field, as a path into the file (`world.generator.width_min_m`).
     pub field: String,
