@@ -1,9 +1,10 @@
 //! Integration tests of shoal-sim: the bundled scenarios' acceptance, scenario errors,
-//! determinism, and the bundled scenarios in a current.
+//! determinism, the world generators, and the bundled scenarios in a current.
 
 mod currents;
 mod determinism;
 mod errors;
+mod generators;
 mod overrides;
 mod scenarios;
 
