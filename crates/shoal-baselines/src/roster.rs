@@ -52,7 +52,10 @@ impl Roster {
         } else {
             broadcast.speed
         };
-        Some((extrapolate(&broadcast.track_pose(), speed, now_s - sent), broadcast))
+        Some((
+            extrapolate(&broadcast.track_pose(), speed, now_s - sent),
+            broadcast,
+        ))
     }
 
     /// Every other member's dead-reckoned position at `now_s`, except those in `skip`, appended

@@ -126,6 +126,9 @@ pub struct BehaviorParams {
     /// The leader slows down before a narrow passage until the column has formed behind it, but
     /// no longer than this, s (typical 60).
     pub column_wait_s: f64,
+    /// A follower that has heard nothing from its leader for this long goes on alone, toward
+    /// the mission's goal, s (typical 60: sixty broadcast periods at 1 Hz).
+    pub lost_link_s: f64,
     /// The leader's speed while the column forms, m/s (typical 1.0: slower than V_l, so the
     /// followers that must fall back can, at their minimum speed).
     pub column_speed: f64,
@@ -170,6 +173,7 @@ impl Default for BehaviorParams {
             escape_budget_m: 1000.0,
             column_wait_s: 60.0,
             column_speed: 1.0,
+            lost_link_s: 60.0,
         }
     }
 }
@@ -254,6 +258,7 @@ impl BehaviorParams {
             ("progress_window_s", self.progress_window_s),
             ("column_speed", self.column_speed),
             ("escape_budget_m", self.escape_budget_m),
+            ("lost_link_s", self.lost_link_s),
             ("tight_speed", self.tight_speed),
         ];
         for (field, value) in positive {

@@ -60,6 +60,12 @@ pub struct FollowerPilot {
     rank_pending: bool,
     /// Where the leader was when it first said it had arrived.
     arrived_leader: Option<Pose>,
+    /// The mission's goal, if the follower was told it before launch.
+    mission_goal: Option<DVec2>,
+    /// The time of its first decision, s.
+    first_decision_s: Option<f64>,
+    /// Where it was at its first decision.
+    start: Option<DVec2>,
     /// When the vehicle last avoided, and on which side of its goal heading.
     avoid_side: Option<(f64, f64)>,
 }
@@ -87,6 +93,9 @@ impl FollowerPilot {
             column_rank: None,
             rank_pending: false,
             arrived_leader: None,
+            mission_goal: None,
+            first_decision_s: None,
+            start: None,
             avoid_side: None,
         })
     }
@@ -206,6 +215,160 @@ impl FollowerPilot {
     }
 }
 
+impl FollowerPilot {
+    /// The mission's goal, known before launch: a follower that hears nothing from its leader
+    /// for `lost_link_s` heads there on its own (without it, it only holds its course, avoiding).
+    pub fn with_mission_goal(mut self, goal: DVec2) -> Self {
+        self.mission_goal = goal.is_finite().then_some(goal);
+        self
+    }
+
+    /// A decision without a leader to follow: news for `since_news` seconds is missing. Until
+    /// `lost_link_s`, the follower holds its course at minimum speed; after it, it makes for its
+    /// own place at the goal: slot k (0-based) lies (k + 1) 1.5 d_min behind the goal along the
+    /// line from where it started, so the followers on their own do not all aim at one point.
+    /// Obstacles are avoided throughout, other vehicles kept apart from.
+    fn without_leader(
+        &mut self,
+        observation: &Observation<'_>,
+        since_news: f64,
+        start: DVec2,
+    ) -> Decision {
+        let now = observation.time_s;
+        let pose = observation.pose;
+        self.neighbours.clear();
+        if let Some((sent, b)) = &self.leader {
+            self.neighbours.push(Neighbour::moving(
+                &extrapolate(&b.track_pose(), b.speed, now - sent),
+                b.speed,
+            ));
+        }
+        self.roster
+            .neighbours(now, self.setup.id, &mut self.neighbours);
+        self.others.clear();
+        self.others
+            .extend(self.neighbours.iter().map(|n| n.position));
+        let max_range = observation.scan.max_range.max(1.0);
+        self.view.update(
+            observation.scan,
+            observation.hulls,
+            &self.others,
+            self.params.obstacle_reach(max_range, observation.speed),
+        );
+        let alone = since_news >= self.params.lost_link_s;
+        let place = self.mission_goal.filter(|_| alone).map(|goal| {
+            let back = (goal - start).normalize_or_zero();
+            goal - back * ((self.setup.slot + 1) as f64 * 1.5 * self.params.vehicle_spacing)
+        });
+        if let Some(place) = place
+            && (self.arrived || place.distance(pose.position) <= self.params.arrival_radius)
+        {
+            self.arrived = true;
+            return Decision {
+                command: Command {
+                    speed: 0.0,
+                    heading: pose.heading,
+                },
+                behavior: BehaviorKind::Hold,
+                status: PilotStatus::Arrived,
+                formation: None,
+            };
+        }
+        let (wanted, speed, status) = match place {
+            Some(place) => {
+                let rho = place.distance(pose.position);
+                (
+                    heading_of(place - pose.position),
+                    (0.05 * rho).clamp(self.params.min_speed, self.params.leader_speed),
+                    PilotStatus::Underway,
+                )
+            }
+            None => (
+                observation.course,
+                self.params.min_speed,
+                PilotStatus::Waiting,
+            ),
+        };
+        let half_width = self.params.corridor_half_width();
+        let free = self
+            .view
+            .range_along(pose.position, wanted, half_width, max_range);
+        let blocked = free < max_range && free < self.params.follower_avoid_range;
+        let (mut command, behavior) = (
+            Command {
+                speed,
+                heading: wanted,
+            },
+            if blocked {
+                BehaviorKind::AvoidObstacle
+            } else if place.is_some() {
+                BehaviorKind::MoveToGoal
+            } else {
+                BehaviorKind::Keep
+            },
+        );
+        let mut status = status;
+        if blocked {
+            let request = SteerRequest {
+                pose,
+                speed: observation.speed,
+                command_speed: speed.max(self.params.avoid_min_speed),
+                goal_heading: wanted,
+                safety: self.params.obstacle_safety,
+                tight_safety: self.params.obstacle_safety,
+                max_range,
+                side: self
+                    .avoid_side
+                    .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
+                    .map(|(_, s)| s),
+            };
+            match steer(
+                &mut self.planner,
+                &mut self.view,
+                &self.params,
+                &request,
+                &mut self.terms,
+            ) {
+                Steer::Clear(heading) | Steer::Tight(heading) => {
+                    let side = side_of(heading, wanted);
+                    if side != 0.0 {
+                        self.avoid_side = Some((now, side));
+                    }
+                    command = Command {
+                        speed: speed.max(self.params.avoid_min_speed),
+                        heading,
+                    };
+                }
+                Steer::Trapped { heading, speed } => {
+                    command = Command { speed, heading };
+                    status = PilotStatus::NoAdmissibleHeading;
+                }
+            }
+        }
+        let floor = if blocked {
+            self.params.avoid_min_speed
+        } else {
+            self.params.min_speed
+        };
+        let separated = keep_apart(
+            &pose,
+            observation.speed,
+            command,
+            self.detour,
+            &self.neighbours,
+            self.view.points(),
+            &self.params.separation_limits(floor),
+        );
+        self.detour = (separated != command).then_some(separated);
+        Decision {
+            command: separated,
+            behavior,
+            status,
+            formation: None,
+        }
+    }
+}
+
 /// Whether `point` lies inside either circle a vehicle at `pose` turns on at `radius`.
 fn inside_turning_circle(pose: &Pose, point: DVec2, radius: f64) -> bool {
     let port = DVec2::new(-pose.heading.sin(), pose.heading.cos()) * radius;
@@ -229,6 +392,17 @@ impl Pilot for FollowerPilot {
                 speed: observation.speed,
             }),
         });
+        let first_s = *self.first_decision_s.get_or_insert(now);
+        let start = *self.start.get_or_insert(pose.position);
+        // Without news from the leader (none yet, or none for `lost_link_s`) obstacle avoidance
+        // still comes first; after `lost_link_s` the follower heads for the goal on its own.
+        let since_news = self
+            .leader
+            .as_ref()
+            .map_or(now - first_s, |(sent, _)| now - sent);
+        if self.leader.is_none() || since_news > self.params.lost_link_s {
+            return self.without_leader(observation, since_news, start);
+        }
         let waiting = Decision {
             command: Command {
                 speed: self.params.min_speed,

@@ -39,14 +39,17 @@ pub fn proposed_pilots(scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, Behav
                 },
                 scenario.behavior,
             )?)),
-            Some(slot) => pilots.push(Box::new(FollowerPilot::new(
-                FollowerSetup {
-                    id: spec.id,
-                    leader: 0,
-                    slot,
-                },
-                scenario.behavior,
-            )?)),
+            Some(slot) => pilots.push(Box::new(
+                FollowerPilot::new(
+                    FollowerSetup {
+                        id: spec.id,
+                        leader: 0,
+                        slot,
+                    },
+                    scenario.behavior,
+                )?
+                .with_mission_goal(scenario.goal),
+            )),
         }
     }
     Ok(pilots)

@@ -42,6 +42,7 @@ fn fields_positive() -> Vec<(&'static str, Setter)> {
         ("progress_window_s", |p, v| p.progress_window_s = v),
         ("column_speed", |p, v| p.column_speed = v),
         ("escape_budget_m", |p, v| p.escape_budget_m = v),
+        ("lost_link_s", |p, v| p.lost_link_s = v),
         ("tight_speed", |p, v| p.tight_speed = v),
     ]
 }

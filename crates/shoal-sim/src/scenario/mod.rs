@@ -727,6 +727,7 @@ impl Scenario {
             escape_budget_m: b.escape_budget_m,
             column_wait_s: b.column_wait_s,
             column_speed: b.column_speed,
+            lost_link_s: b.lost_link_s,
         }
         .validate()
         .map_err(|e| {

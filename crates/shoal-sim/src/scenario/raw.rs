@@ -345,6 +345,7 @@ pub struct RawBehavior {
     pub escape_budget_m: f64,
     pub column_wait_s: f64,
     pub column_speed: f64,
+    pub lost_link_s: f64,
 }
 
 impl Default for RawBehavior {
@@ -387,6 +388,7 @@ impl Default for RawBehavior {
             escape_budget_m: d.escape_budget_m,
             column_wait_s: d.column_wait_s,
             column_speed: d.column_speed,
+            lost_link_s: d.lost_link_s,
         }
     }
 }

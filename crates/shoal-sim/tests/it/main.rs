@@ -6,6 +6,7 @@ mod determinism;
 mod errors;
 mod generators;
 mod overrides;
+mod robustness;
 mod scenarios;
 
 use std::path::{Path, PathBuf};

@@ -1,0 +1,181 @@
+//! The proposed method beyond the paper's scenes: narrow passages decided by the safety
+//! distances, local minima left or named, traps that end without contact, and followers that
+//! lose their leader. Each scene is written out here (not bundled), so nothing is tuned to it.
+
+use shoal_sim::{Metrics, Recording, Scenario, proposed_pilots, run};
+
+fn run_text(text: &str, overrides: &[&str]) -> (Scenario, Recording, Metrics) {
+    let overrides: Vec<shoal_sim::Override> = overrides
+        .iter()
+        .map(|o| o.parse().unwrap_or_else(|e| panic!("{o}: {e}")))
+        .collect();
+    let scenario =
+        Scenario::from_ron_with(text, "robustness", &overrides).unwrap_or_else(|e| panic!("{e}"));
+    let recording = run(&scenario, proposed_pilots(&scenario).unwrap()).unwrap();
+    let metrics = Metrics::new(&scenario, "proposed", &recording, None);
+    (scenario, recording, metrics)
+}
+
+/// A straight channel `width` m wide from x = 150 to 400 m, land beyond its banks and coasts at
+/// its mouth reaching 3 km to either side, so there is no way round; three AUVs in the
+/// triangle from (0, 0) to a goal past the exit.
+fn channel(width: f64) -> String {
+    let h = width / 2.0;
+    format!(
+        "(
+    name: \"channel\",
+    duration_s: 900.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0))), (role: Follower), (role: Follower)],
+    goal: (560.0, 0.0),
+    world: (obstacles: [
+        Rect(center: (275.0, {bank}), size: (250.0, 2000.0)),
+        Rect(center: (275.0, -{bank}), size: (250.0, 2000.0)),
+        Rect(center: (140.0, {coast}), size: (20.0, 3000.0)),
+        Rect(center: (140.0, -{coast}), size: (20.0, 3000.0)),
+    ]),
+)",
+        bank = h + 1000.0,
+        coast = h + 1500.0
+    )
+}
+
+fn leader_x(recording: &Recording) -> impl Iterator<Item = f64> + '_ {
+    recording
+        .frames
+        .iter()
+        .map(|f| f.vehicles[0].pose.position.x)
+}
+
+#[test]
+fn a_straight_channel_of_the_narrowest_passable_width_is_passed_in_column() {
+    // With the default inline safety (10 m) and tight margin (0.2 m) the narrowest passage is
+    // 20.4 m: a 21 m channel passes.
+    let (s, recording, m) = run_text(&channel(21.0), &[]);
+    assert_eq!(s.behavior.narrowest_passage(s.behavior.inline_safety), 20.4);
+    assert_eq!(m.outcome, "reached", "{}", m.outcome_detail);
+    assert!(m.formation_switches.iter().any(|w| w.to == "inline"));
+    let leader = &m.vehicles[0];
+    assert!(
+        leader.min_obstacle_clearance_m >= s.behavior.obstacle_safety - 1.0,
+        "the leader came within {:.2} m",
+        leader.min_obstacle_clearance_m
+    );
+    assert!(leader_x(&recording).any(|x| x > 400.0));
+}
+
+#[test]
+fn a_channel_narrower_than_that_is_refused_before_its_mouth() {
+    let (_, recording, m) = run_text(&channel(19.0), &[]);
+    assert_eq!(m.outcome, "passage_too_narrow", "{}", m.outcome_detail);
+    assert_eq!(m.collisions, 0);
+    assert!(
+        m.outcome_detail.contains("19.0 m wide"),
+        "{}",
+        m.outcome_detail
+    );
+    // Decided outside: the leader never entered the channel (its mouth is at x = 130 m).
+    let deepest = leader_x(&recording).fold(f64::NEG_INFINITY, f64::max);
+    assert!(deepest < 130.0, "the leader got to x = {deepest:.1} m");
+    assert!(m.sim_time_s < 600.0, "decided at {} s", m.sim_time_s);
+}
+
+#[test]
+fn a_single_vehicle_takes_a_gap_of_twice_its_safety_distance_and_a_bit() {
+    let text = "(
+    name: \"gap\",
+    duration_s: 900.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+    world: (obstacles: [
+        Rect(center: (200.0, 261.0), size: (10.0, 500.0)),
+        Rect(center: (200.0, -261.0), size: (10.0, 500.0)),
+    ]),
+)";
+    let (s, recording, m) = run_text(text, &[]);
+    assert_eq!(m.outcome, "reached", "{}", m.outcome_detail);
+    // Through the gap, not round the 500 m walls.
+    assert!(
+        recording
+            .frames
+            .iter()
+            .all(|f| f.vehicles[0].pose.position.y.abs() < 100.0)
+    );
+    assert!(m.min_obstacle_clearance_m >= s.behavior.obstacle_safety - 1.0);
+}
+
+#[test]
+fn a_trap_ends_in_a_named_outcome_without_contact() {
+    // A U open toward the start, 60 m wide: too narrow to turn round in. Even when being
+    // trapped is allowed to last ten minutes, the vehicle stops short of the walls.
+    let text = "(
+    name: \"trap\",
+    duration_s: 2000.0,
+    trapped_after_s: 600.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+    world: (obstacles: [
+        Rect(center: (200.0, 0.0), size: (10.0, 70.0)),
+        Rect(center: (160.0, 35.0), size: (90.0, 10.0)),
+        Rect(center: (160.0, -35.0), size: (90.0, 10.0)),
+    ]),
+)";
+    let (_, _, m) = run_text(text, &[]);
+    assert_eq!(m.collisions, 0, "{}", m.outcome_detail);
+    assert!(
+        matches!(m.outcome.as_str(), "no_progress" | "no_admissible_heading"),
+        "{}",
+        m.outcome_detail
+    );
+    assert!(m.sim_time_s < 1000.0, "ended at {} s", m.sim_time_s);
+}
+
+#[test]
+fn a_barrier_with_its_opening_at_an_angle_is_left_along_its_boundary() {
+    let text = "(
+    name: \"barrier\",
+    duration_s: 2000.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+    world: (obstacles: [
+        Rect(center: (200.0, -400.0), size: (10.0, 1100.0)),
+        Polygon(vertices: [(195.0, 150.0), (205.0, 150.0), (245.0, 190.0), (235.0, 190.0)]),
+        Rect(center: (200.0, 750.0), size: (10.0, 1100.0)),
+        Polygon(vertices: [(195.0, 200.0), (205.0, 200.0), (205.0, 230.0), (195.0, 230.0)]),
+    ]),
+)";
+    let (_, _, m) = run_text(text, &[]);
+    assert_eq!(m.outcome, "reached", "{}", m.outcome_detail);
+    assert_eq!(m.collisions, 0);
+}
+
+#[test]
+fn a_zig_zag_harbour_entrance_is_found() {
+    let text = "(
+    name: \"harbour\",
+    duration_s: 3000.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+    world: (obstacles: [
+        Rect(center: (150.0, -375.0), size: (10.0, 1250.0)),
+        Rect(center: (150.0, 800.0), size: (10.0, 1000.0)),
+        Rect(center: (250.0, 400.0), size: (10.0, 1300.0)),
+        Rect(center: (250.0, -850.0), size: (10.0, 1100.0)),
+    ]),
+)";
+    let (_, _, m) = run_text(text, &[]);
+    assert_eq!(m.outcome, "reached", "{}", m.outcome_detail);
+    assert_eq!(m.collisions, 0);
+}
+
+#[test]
+fn followers_that_never_hear_the_leader_still_avoid_and_make_for_the_goal() {
+    for scene in ["formation-simple", "formation-discrete"] {
+        let (_, _, m) = crate::run_bundled_with(scene, &["comms.loss_probability=1.0", "seed=3"]);
+        assert_eq!(m.collisions, 0, "{scene}: {}", m.outcome_detail);
+        assert_eq!(m.outcome, "reached", "{scene}: {}", m.outcome_detail);
+    }
+}
