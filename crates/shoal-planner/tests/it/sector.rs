@@ -1,16 +1,27 @@
 use proptest::prelude::*;
 use shoal_geom::{SectorLayout, angle_diff, deg, wrap_angle};
 use shoal_planner::{
-    LocalPlanner, PlanFailure, PlanRequest, PlannerError, SectorPlanner, SectorPlannerConfig,
-    SectorTerms,
+    LocalPlanner, Normalization, PlanFailure, PlanRequest, PlannerError, SectorPlanner,
+    SectorPlannerConfig, SectorTerms,
 };
 
 fn planner(sectors: usize, alpha: f64, beta: f64, ds: f64) -> SectorPlanner {
+    planner_with(sectors, alpha, beta, ds, Normalization::Sum)
+}
+
+fn planner_with(
+    sectors: usize,
+    alpha: f64,
+    beta: f64,
+    ds: f64,
+    normalization: Normalization,
+) -> SectorPlanner {
     SectorPlanner::new(SectorPlannerConfig {
         sectors,
         alpha,
         beta,
         risk_distance: ds,
+        normalization,
         ..SectorPlannerConfig::default()
     })
     .unwrap()
@@ -27,6 +38,7 @@ struct Scene {
     goal: f64,
     ranges: Vec<f64>,
     safety: f64,
+    normalization: Normalization,
 }
 
 fn scene() -> impl Strategy<Value = Scene> {
@@ -38,8 +50,9 @@ fn scene() -> impl Strategy<Value = Scene> {
         -4.0..4.0f64,
         -4.0..4.0f64,
         0.0..30.0f64,
+        prop_oneof![Just(Normalization::Sum), Just(Normalization::Max)],
     )
-        .prop_flat_map(|(n, alpha, beta, ds, heading, goal, safety)| {
+        .prop_flat_map(|(n, alpha, beta, ds, heading, goal, safety, normalization)| {
             prop::collection::vec(prop_oneof![Just(60.0), 0.0..60.0f64], n).prop_map(
                 move |ranges| Scene {
                     sectors: n,
@@ -50,6 +63,7 @@ fn scene() -> impl Strategy<Value = Scene> {
                     goal,
                     ranges,
                     safety,
+                    normalization,
                 },
             )
         })
@@ -61,7 +75,7 @@ fn plan(
     SectorPlanner,
     Result<shoal_planner::HeadingChoice, PlanFailure>,
 ) {
-    let mut p = planner(s.sectors, s.alpha, s.beta, s.ds);
+    let mut p = planner_with(s.sectors, s.alpha, s.beta, s.ds, s.normalization);
     let r = p.plan(&PlanRequest {
         heading: s.heading,
         goal_heading: s.goal,
@@ -323,12 +337,20 @@ fn reference(
     let goal_sum: f64 = terms.iter().fold(0.0, |a, t| a + t.goal);
     let dist_sum: f64 = terms.iter().fold(0.0, |a, t| a + t.dist);
     let per = |w: f64, sum: f64| if sum > 0.0 { w / sum } else { 0.0 };
+    // Normalised by the sums, or by the largest values (180 and 1).
+    let (goal_by, dist_by) = match s.normalization {
+        Normalization::Sum => (goal_sum, dist_sum),
+        Normalization::Max => (180.0, 1.0),
+    };
     let mut best: Option<usize> = None;
     for i in 0..terms.len() {
         let t = &mut terms[i];
-        t.goal_norm = t.goal * per(1.0, goal_sum);
-        t.dist_norm = t.dist * per(1.0, dist_sum);
-        t.score = t.goal * per(s.alpha, goal_sum) - t.dist * per(s.beta, dist_sum);
+        t.goal_norm = t.goal * per(1.0, goal_by);
+        t.dist_norm = t.dist * per(1.0, dist_by);
+        t.score = match s.normalization {
+            Normalization::Sum => t.goal * per(s.alpha, goal_by) - t.dist * per(s.beta, dist_by),
+            Normalization::Max => t.goal * (s.alpha * (1.0 / 180.0)) - t.dist * s.beta,
+        };
         let prefer = |b: usize| {
             let (ta, tb) = (&terms[i], &terms[b]);
             if ta.score != tb.score {
@@ -454,4 +476,95 @@ fn terms_follow_the_latest_plan_and_survive_a_clone_and_a_bad_request() {
         matches!(r, Err(PlanFailure::NonFinite { field: "sector_ranges", value }) if value == f64::INFINITY)
     );
     assert_eq!(p.sector_terms(), before.as_slice());
+}
+
+/// A scene with a real choice: the sectors round the goal heading see an obstacle `range` m
+/// away (`risky` of them on each side of the goal), the rest see nothing. Nearer the goal but
+/// risky, or farther but clear: which wins depends on alpha / beta alone, and the ratio where
+/// the choice changes follows from the terms (see docs/algorithm.md, "The weights").
+fn choice_scene(risky: usize, range: f64) -> Vec<f64> {
+    let n = 64;
+    (0..n)
+        .map(|i| {
+            let from_centre = (i as f64 + 0.5 - n as f64 / 2.0).abs();
+            if from_centre < risky as f64 { range } else { 60.0 }
+        })
+        .collect()
+}
+
+/// The alpha / beta above which the best risky sector beats the best clear one, from the
+/// terms of a plan (the terms do not depend on the weights).
+fn switching_ratio(terms: &[SectorTerms], normalization: Normalization) -> f64 {
+    let best = |risky: bool| {
+        terms
+            .iter()
+            .filter(|t| t.admissible && (t.dist > 0.0) == risky)
+            .max_by(|a, b| a.goal.total_cmp(&b.goal))
+            .copied()
+            .unwrap()
+    };
+    let (a, b) = (best(true), best(false));
+    // alpha (Ga - Gb) g - beta (Da - Db) d > 0, with g, d the scales of the normalisation.
+    let (g, d) = match normalization {
+        Normalization::Sum => (
+            1.0 / terms.iter().map(|t| t.goal).sum::<f64>(),
+            1.0 / terms.iter().map(|t| t.dist).sum::<f64>(),
+        ),
+        Normalization::Max => (1.0 / 180.0, 1.0),
+    };
+    (a.dist - b.dist) * d / ((a.goal - b.goal) * g)
+}
+
+proptest! {
+    /// Raising alpha / beta past the computed ratio changes the choice from the clear sector to
+    /// the risky one nearer the goal, with either normalisation.
+    #[test]
+    fn the_weights_decide_past_a_computable_ratio(
+        risky in 1usize..12,
+        range in 12.0..44.0f64,
+        max in any::<bool>(),
+    ) {
+        let normalization = if max { Normalization::Max } else { Normalization::Sum };
+        let ranges = choice_scene(risky, range);
+        let request = PlanRequest {
+            heading: 0.0,
+            goal_heading: 0.0,
+            sector_ranges: &ranges,
+            safety_distance: 10.0,
+        };
+        let mut probe = planner_with(64, 1.0, 1.0, 45.0, normalization);
+        let _ = probe.plan(&request);
+        let ratio = switching_ratio(probe.sector_terms(), normalization);
+        prop_assert!(ratio.is_finite() && ratio > 0.0);
+        let chosen = |alpha: f64| {
+            let mut p = planner_with(64, alpha, 1.0, 45.0, normalization);
+            let c = p.plan(&request).unwrap();
+            p.sector_terms()[c.sector.unwrap()].dist > 0.0
+        };
+        prop_assert!(!chosen(ratio * 0.99), "below {ratio}: the clear sector");
+        prop_assert!(chosen(ratio * 1.01), "above {ratio}: the risky sector");
+    }
+}
+
+#[test]
+fn with_the_paper_s_sums_the_goal_term_needs_a_large_alpha() {
+    // Why a sweep of alpha from 0.1 to 1.0 changed nothing: with the sums, the goal term's
+    // differences between sectors are about 1/(50 N), so the ratio where a slightly risky
+    // sector ahead (an obstacle 40 m off, Ds = 45 m) beats going round 8 deg off is in the tens;
+    // with the largest values it is a few units, within the range of weights one would try.
+    let ranges = choice_scene(4, 40.0);
+    let request = PlanRequest {
+        heading: 0.0,
+        goal_heading: 0.0,
+        sector_ranges: &ranges,
+        safety_distance: 10.0,
+    };
+    let ratio = |normalization| {
+        let mut p = planner_with(64, 1.0, 1.0, 45.0, normalization);
+        let _ = p.plan(&request);
+        switching_ratio(p.sector_terms(), normalization)
+    };
+    let (sum, max) = (ratio(Normalization::Sum), ratio(Normalization::Max));
+    assert!(sum > 10.0 * max, "sum {sum}, max {max}");
+    assert!((0.5..5.0).contains(&max), "max {max}");
 }
