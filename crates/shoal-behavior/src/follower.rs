@@ -13,10 +13,14 @@ use crate::config::{BehaviorError, BehaviorParams};
 use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
-use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart};
+use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart, stop_short};
 use crate::steering::{SIDE_MEMORY_S, Steer, SteerRequest, side_of, steer};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
+
+/// How far ahead the last check against running into a neighbour looks, s: the time a
+/// follower needs to coast to a stop from its avoidance speed.
+const STOP_SHORT_HORIZON_S: f64 = 10.0;
 
 /// The most leader trajectory points a follower keeps.
 const MAX_TRAJECTORY_POINTS: usize = 4096;
@@ -360,6 +364,15 @@ impl FollowerPilot {
             &self.params.separation_limits(floor),
         );
         self.detour = (separated != command).then_some(separated);
+        let separated = stop_short(
+            &pose,
+            observation.speed,
+            separated,
+            &self.neighbours,
+            &self.params.separation_limits(floor),
+            self.params.vehicle_spacing,
+            STOP_SHORT_HORIZON_S,
+        );
         Decision {
             command: separated,
             behavior,
@@ -663,7 +676,15 @@ impl Pilot for FollowerPilot {
             &self.params.separation_limits(floor),
         );
         self.detour = (separated != command).then_some(separated);
-        command = separated;
+        command = stop_short(
+            &pose,
+            observation.speed,
+            separated,
+            &self.neighbours,
+            &self.params.separation_limits(floor),
+            self.params.vehicle_spacing,
+            STOP_SHORT_HORIZON_S,
+        );
         Decision {
             command,
             behavior,

@@ -25,7 +25,8 @@ pub use follower::{FollowerPilot, FollowerSetup};
 pub use leader::{LeaderPilot, LeaderSetup, most_open};
 pub use message::{LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate};
 pub use separation::{
-    Neighbour, SeparationLimits, TurnCheck, keep_apart, predicted_violation, track_clear,
+    Neighbour, SeparationLimits, TurnCheck, keep_apart, predicted_violation, stop_short,
+    track_clear,
 };
 pub use view::{ObstacleView, VEHICLE_MASK_RADIUS};
 

@@ -243,6 +243,41 @@ pub fn predicted_violation(
     Prediction::new(pose, speed, neighbours, limits).violation(command)
 }
 
+/// The last word on separation: `command`, or a stop when `command` would take the vehicle
+/// inside d_min (`limits.spacing` is not used: `d_min` is) of a neighbour within `horizon_s`
+/// and stopping would take it less deep. [`keep_apart`] keeps way on near obstacles so the
+/// vehicle can still turn; where it cannot (a column in a channel behind a leader that has
+/// stopped), running into the vehicle ahead is worse than stopping.
+pub fn stop_short(
+    pose: &Pose,
+    speed: f64,
+    command: Command,
+    neighbours: &[Neighbour],
+    limits: &SeparationLimits,
+    d_min: f64,
+    horizon_s: f64,
+) -> Command {
+    let near = SeparationLimits {
+        spacing: d_min,
+        horizon_s,
+        ..*limits
+    };
+    let mut prediction = Prediction::new(pose, speed, neighbours, &near);
+    let going = prediction.violation(command);
+    if going <= 0.0 {
+        return command;
+    }
+    let stop = Command {
+        speed: 0.0,
+        heading: command.heading,
+    };
+    if prediction.violation(stop) < going {
+        stop
+    } else {
+        command
+    }
+}
+
 /// Whether the vehicle at `pose` moving at `speed` keeps `limits.clearance` from every
 /// `obstacles` point over the first `limits.clear_ahead` metres of its predicted track under
 /// `command`: the corridor test of a heading, made with the turn the vehicle needs to come round
