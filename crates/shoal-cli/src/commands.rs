@@ -152,8 +152,8 @@ pub(crate) fn run(
     check_out_dir(&dir)?;
     let run = simulate(algorithms, &scenario, algorithm, true, timed)?;
     write_run(&dir, &scenario, algorithm, &run.recording, &run.metrics).map_err(Failure::failed)?;
-    println!("{}", shoal_report::summary_table(&run.metrics));
-    println!(
+    say!("{}", shoal_report::summary_table(&run.metrics));
+    say!(
         "wrote {}/{{trajectory.csv, metrics.json, figure.svg, deviation.svg}}",
         dir.display()
     );
@@ -240,8 +240,8 @@ pub(crate) fn compare(
         shoal_report::comparison_svg(&scenario, &runs).as_bytes(),
     )
     .map_err(Failure::failed)?;
-    println!("{table}");
-    println!(
+    say!("{table}");
+    say!(
         "wrote {}/{{comparison.json, comparison.md, comparison.svg}} and one folder per algorithm",
         dir.display()
     );
@@ -274,7 +274,7 @@ pub(crate) fn validate(
             &sweeping::GridFlags::default(),
             flags,
         )?;
-        println!(
+        say!(
             "{}: ok (sweep: {} scenarios × {} cells × {} algorithms × {} repetitions = {} runs)",
             path.display(),
             plan.bases.len(),
@@ -301,7 +301,7 @@ pub(crate) fn validate(
         }
         algorithms.check(name, &scenario).map_err(Failure::input)?;
     }
-    println!(
+    say!(
         "{}: ok ({} vehicles, {} obstacles, {:.0} s)",
         scenario.name,
         scenario.vehicles.len(),

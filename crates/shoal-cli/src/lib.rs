@@ -4,6 +4,15 @@
 //! one readable message and an exit code here, and only here. It names concrete baselines only
 //! in `algorithms.rs`.
 
+/// Prints a line to stdout, like `println!`, but a closed pipe (`shoal sweep ... | head`) is not
+/// an error worth a panic: the reader has what it wanted.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
 pub mod algorithms;
 mod commands;
 pub mod output;
@@ -236,7 +245,7 @@ impl App {
             Command::Summarize(args) => sweeping::summarize(&args),
             Command::Algorithms => {
                 for (name, what) in algorithms.list() {
-                    println!("{name:<12} {what}");
+                    say!("{name:<12} {what}");
                 }
                 Ok(Exit::Done)
             }

@@ -276,7 +276,7 @@ pub(crate) fn sweep(algorithms: &dyn Algorithms, args: &SweepArgs) -> Result<Exi
         .iter()
         .map(|(o, n)| format!("{o} {n}"))
         .collect();
-    println!(
+    say!(
         "sweep {}: {} runs planned{}; {} were done before; ran {} in {:.1} s ({:.2} runs/s on {} threads){}",
         plan.sweep.name,
         report.planned,
@@ -301,7 +301,7 @@ pub(crate) fn sweep(algorithms: &dyn Algorithms, args: &SweepArgs) -> Result<Exi
         }
     );
     if report.ran > 0 && simulate > 0.0 {
-        println!(
+        say!(
             "per run: {:.1} ms simulating, {:.2} ms setting up and writing ({:.1} % of the simulation); \
              the {jobs} workers were busy {:.1} % of the time",
             1e3 * simulate / report.ran as f64,
@@ -310,7 +310,7 @@ pub(crate) fn sweep(algorithms: &dyn Algorithms, args: &SweepArgs) -> Result<Exi
             100.0 * (simulate + overhead) / (wall * jobs.min(report.ran) as f64)
         );
     }
-    println!("records: {}", report.records.display());
+    say!("records: {}", report.records.display());
     if report.errors.is_empty() {
         Ok(Exit::Done)
     } else {
@@ -408,7 +408,7 @@ pub(crate) fn summarize(args: &SummarizeArgs) -> Result<Exit, Failure> {
             written.push(name);
         }
     }
-    println!("{} runs summarised", summary.runs);
-    println!("wrote {}/{{{}}}", out.display(), written.join(", "));
+    say!("{} runs summarised", summary.runs);
+    say!("wrote {}/{{{}}}", out.display(), written.join(", "));
     Ok(Exit::Done)
 }
