@@ -87,7 +87,6 @@ fn steer_planned(
     let pose = request.pose;
     let layout = planner.layout();
     let normal = params.corridor_half_width();
-    let tight = params.tight_corridor(request.tight_safety, view.nearest_distance(pose.position));
     let plan = |view: &mut ObstacleView, planner: &mut SectorPlanner, half_width, safety| {
         let ranges = view.sector_ranges(&layout, &pose, half_width, request.max_range);
         let plan_request = PlanRequest {
@@ -127,6 +126,7 @@ fn steer_planned(
     // In tight water a vehicle cannot turn round: a heading is admissible only with room to
     // stop in beyond the safety distance.
     let tight_admissible = request.tight_safety + params.tight_stop_m;
+    let tight = params.tight_corridor(request.tight_safety, view.nearest_distance(pose.position));
     match (full, plan(view, planner, tight, tight_admissible)) {
         (Ok(c), Ok(t)) if deviation(c.heading) <= deviation(t.heading) + detour => {
             let mut turns =
