@@ -52,21 +52,23 @@ fn scene() -> impl Strategy<Value = Scene> {
         0.0..30.0f64,
         prop_oneof![Just(Normalization::Sum), Just(Normalization::Max)],
     )
-        .prop_flat_map(|(n, alpha, beta, ds, heading, goal, safety, normalization)| {
-            prop::collection::vec(prop_oneof![Just(60.0), 0.0..60.0f64], n).prop_map(
-                move |ranges| Scene {
-                    sectors: n,
-                    alpha,
-                    beta,
-                    ds,
-                    heading,
-                    goal,
-                    ranges,
-                    safety,
-                    normalization,
-                },
-            )
-        })
+        .prop_flat_map(
+            |(n, alpha, beta, ds, heading, goal, safety, normalization)| {
+                prop::collection::vec(prop_oneof![Just(60.0), 0.0..60.0f64], n).prop_map(
+                    move |ranges| Scene {
+                        sectors: n,
+                        alpha,
+                        beta,
+                        ds,
+                        heading,
+                        goal,
+                        ranges,
+                        safety,
+                        normalization,
+                    },
+                )
+            },
+        )
 }
 
 fn plan(
@@ -487,7 +489,11 @@ fn choice_scene(risky: usize, range: f64) -> Vec<f64> {
     (0..n)
         .map(|i| {
             let from_centre = (i as f64 + 0.5 - n as f64 / 2.0).abs();
-            if from_centre < risky as f64 { range } else { 60.0 }
+            if from_centre < risky as f64 {
+                range
+            } else {
+                60.0
+            }
         })
         .collect()
 }
