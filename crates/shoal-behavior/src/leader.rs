@@ -11,6 +11,7 @@ use shoal_planner::{SectorPlanner, SectorTerms};
 use crate::config::{BehaviorError, BehaviorParams};
 use crate::escape::Escape;
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
+use crate::route::{Route, Router};
 use crate::steering::{SIDE_MEMORY_S, Steer, SteerRequest, side_of, steer};
 use crate::view::ObstacleView;
 use crate::{
@@ -97,6 +98,10 @@ pub struct LeaderPilot {
     failure: Option<PilotFailure>,
     /// Since when the leader has found no admissible heading, s.
     trapped_since_s: Option<f64>,
+    /// The way to the goal round what it has seen.
+    router: Router,
+    /// Whether the leader heads along its route rather than the goal's bearing.
+    routing: bool,
 }
 
 impl LeaderPilot {
@@ -150,6 +155,8 @@ impl LeaderPilot {
             escape: None,
             failure: None,
             trapped_since_s: None,
+            router: Router::default(),
+            routing: false,
             setup,
             params,
         })
@@ -287,6 +294,38 @@ impl LeaderPilot {
         }
     }
 
+    /// Where the leader heads for its goal: the goal's bearing, or, once the straight way has
+    /// been closed within the avoidance threshold (the paper's trigger for avoiding), the start
+    /// of the way round what it has seen (see [`crate::route`]) until the router finds the
+    /// straight way open again. Returns the heading and whether it is the route's.
+    fn aim(
+        &mut self,
+        observation: &Observation<'_>,
+        bearing: f64,
+        straight_clear: bool,
+    ) -> (f64, bool) {
+        if straight_clear && !self.routing {
+            return (bearing, false);
+        }
+        self.routing = true;
+        let route = self.router.route(
+            observation.pose.position,
+            self.setup.goal,
+            observation.hulls,
+            self.view.hull_ids(),
+            0.5 * self.narrowest_passage(),
+            observation.scan.max_range.max(1.0),
+        );
+        match route {
+            Route::Round { heading, .. } => (heading, true),
+            Route::Direct => {
+                self.routing = false;
+                (bearing, false)
+            }
+            Route::Closed => (bearing, false),
+        }
+    }
+
     fn switch_to(&mut self, formation: Arc<Formation>, now: f64) {
         self.current = formation;
         self.formation_seq += 1;
@@ -344,7 +383,7 @@ impl Pilot for LeaderPilot {
                 PilotStatus::Arrived,
             )
         } else {
-            let goal_heading = shoal_geom::heading_of(to_goal);
+            let bearing = shoal_geom::heading_of(to_goal);
             // Constant speed, except for the approach to the final goal and while the column
             // forms before a narrow passage.
             let speed = if waiting {
@@ -353,13 +392,22 @@ impl Pilot for LeaderPilot {
                 self.params.leader_speed
                     * (rho / (4.0 * self.params.arrival_radius)).clamp(0.3, 1.0)
             };
-            let range_to_goal =
-                self.view
-                    .range_along(pose.position, goal_heading, half_width, max_range);
             // Free travel equal to the sonar range means nothing was found at all (rule a), even
             // if the sonar reaches less far than the threshold.
-            let clear = range_to_goal >= max_range
-                || range_to_goal >= self.params.leader_avoid_range.min(rho);
+            let threshold = self.params.leader_avoid_range.min(rho);
+            let clear_along = |view: &ObstacleView, heading: f64| {
+                let range = view.range_along(pose.position, heading, half_width, max_range);
+                range >= max_range || range >= threshold
+            };
+            let straight_clear = clear_along(&self.view, bearing);
+            let was_routing = self.routing;
+            let (goal_heading, routed) = self.aim(observation, bearing, straight_clear);
+            // Along a route taken up before this decision, its heading is the one judged clear.
+            let clear = if routed && was_routing {
+                clear_along(&self.view, goal_heading)
+            } else {
+                straight_clear
+            };
             self.update_escape(now, &pose, rho, clear, stalled_s);
             let escape_heading = self.escape.map(|e| {
                 let desired = self.params.corridor_half_width()
@@ -379,7 +427,7 @@ impl Pilot for LeaderPilot {
             } else {
                 // A passage on the way to the goal narrower than the group can take.
                 if let Some(width_m) = self
-                    .narrowest_gap(observation, goal_heading)
+                    .narrowest_gap(observation, bearing)
                     .filter(|&gap| gap < self.narrowest_passage())
                 {
                     // The sighting nearest the goal is the passage the way depends on.

@@ -15,6 +15,7 @@ mod escape;
 mod follower;
 mod leader;
 mod message;
+mod route;
 mod separation;
 mod steering;
 pub mod testing;

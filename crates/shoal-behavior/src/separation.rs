@@ -338,6 +338,31 @@ impl TurnCheck {
         }
         true
     }
+
+    /// The least distance from the track under `command`, over its first `limits.clear_ahead`
+    /// metres, to the obstacle points within reach (infinite when there are none): how near a
+    /// manoeuvre would take the vehicle, to choose the least bad one when none keeps the
+    /// clearance.
+    pub fn least_clearance(&mut self, command: Command) -> f64 {
+        if self.near.is_empty() {
+            return f64::INFINITY;
+        }
+        let limits = self.prediction.limits;
+        self.prediction
+            .predict_for(command, limits.clear_ahead + 1.0);
+        let mut least = f64::INFINITY;
+        let mut travelled = 0.0;
+        let mut previous = self.prediction.pose.position;
+        for position in &self.prediction.track {
+            travelled += position.distance(previous);
+            previous = *position;
+            least = least.min(least_distance_squared(&self.near, *position));
+            if travelled >= limits.clear_ahead {
+                break;
+            }
+        }
+        least.sqrt()
+    }
 }
 
 /// The least squared distance from `center` to any of `points` (infinity for none), with four

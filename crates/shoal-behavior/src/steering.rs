@@ -4,7 +4,9 @@
 //! chosen heading; and, with no admissible heading at all, a command that never closes on an
 //! obstacle nearer than the safety distance.
 
-use shoal_geom::{Pose, angle_diff};
+use std::f64::consts::FRAC_PI_2;
+
+use shoal_geom::{Pose, angle_diff, wrap_angle};
 use shoal_planner::{LocalPlanner, PlanRequest, SectorPlanner, SectorTerms};
 
 use crate::Command;
@@ -13,11 +15,9 @@ use crate::leader::most_open;
 use crate::separation::TurnCheck;
 use crate::view::ObstacleView;
 
-/// With no admissible heading, a vehicle keeps moving (slowly) only where its tight corridor
-/// leaves at least this much free travel along the chosen heading, m...
-const TRAPPED_ROOM_AHEAD: f64 = 5.0;
-/// ... and this much along its current heading, which it keeps while it turns, m.
-const TRAPPED_ROOM_NOW: f64 = 2.0;
+/// With no admissible heading, a vehicle keeps steerage unless every turn it could make would
+/// bring it this near an obstacle, m (about its own half-length: contact).
+const TRAPPED_CONTACT_M: f64 = 1.0;
 
 /// What a vehicle needs to steer round obstacles at one decision.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,7 +151,7 @@ fn steer_planned(
         }
         (Err(_), Err(_)) => {
             terms_out.clear();
-            trapped(planner.sector_terms(), &layout, &pose, params)
+            trapped(planner.sector_terms(), view, request, params)
         }
     }
 }
@@ -226,25 +226,41 @@ fn turnable(
         .unwrap_or(decision)
 }
 
-/// No admissible heading even in tight water: never toward what is nearer than the safety
-/// distance. The most open sector, at minimum speed, only where its tight corridor has room and
-/// the current heading too; else a stop.
+/// No admissible heading even in tight water. A vehicle without brakes cannot stop where it
+/// is: with the thrust cut it coasts on, straight, for metres, and without steerage. So it keeps
+/// its minimum speed and turns hard toward whichever side (or the most open sector) its predicted
+/// track keeps farthest from every obstacle it knows; only when even that track would come
+/// within [`TRAPPED_CONTACT_M`] of one does it cut the thrust, the shortest way to lose speed.
 fn trapped(
     terms: &[SectorTerms],
-    layout: &shoal_geom::SectorLayout,
-    pose: &Pose,
+    view: &ObstacleView,
+    request: &SteerRequest,
     params: &BehaviorParams,
 ) -> Steer {
-    let heading = most_open(terms, pose.heading);
-    let room_ahead = terms.iter().map(|t| t.range).fold(0.0, f64::max);
-    let n = terms.len();
-    let room_now = if n > 0 {
-        let i = layout.sector_of_bearing(0.0).unwrap_or(n / 2).min(n - 1);
-        terms[i].range
-    } else {
-        0.0
-    };
-    let speed = if room_ahead >= TRAPPED_ROOM_AHEAD && room_now >= TRAPPED_ROOM_NOW {
+    let pose = request.pose;
+    let mut limits = params.separation_limits(params.min_speed);
+    // The whole predicted track counts: as far as the vehicle could get within the horizon.
+    limits.clear_ahead = limits.max_speed.max(request.speed) * limits.horizon_s;
+    let mut turns = TurnCheck::new(&pose, request.speed, view.points(), &limits);
+    let open = most_open(terms, pose.heading);
+    let candidates = [
+        open,
+        wrap_angle(pose.heading - FRAC_PI_2),
+        wrap_angle(pose.heading + FRAC_PI_2),
+    ];
+    let (heading, least) = candidates
+        .into_iter()
+        .map(|heading| {
+            let least = turns.least_clearance(Command {
+                speed: params.min_speed,
+                heading,
+            });
+            (heading, least)
+        })
+        .fold((open, f64::NEG_INFINITY), |best, c| {
+            if c.1 > best.1 { c } else { best }
+        });
+    let speed = if least >= TRAPPED_CONTACT_M {
         params.min_speed
     } else {
         0.0

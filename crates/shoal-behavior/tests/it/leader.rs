@@ -69,7 +69,9 @@ fn goal_behind_is_still_move_to_goal_toward_the_bearing() {
 fn obstacle_dead_ahead_within_avoid_range_is_avoided_on_a_sector_heading_at_constant_speed() {
     let params = params();
     let goal = p(300.0, 0.0);
-    let center = p(30.0, 0.0);
+    // Within the avoid range, and far enough that the turn onto the planner's choice keeps
+    // the corridor (nearer, the turn check of docs/algorithm.md takes a wider heading).
+    let center = p(40.0, 0.0);
     let radius = 5.0;
     let mut pilot = leader_to(goal);
     let mut sonar = ScriptedScan::new(
