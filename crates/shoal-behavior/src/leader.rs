@@ -11,7 +11,8 @@ use shoal_planner::{SectorPlanner, SectorTerms};
 use crate::config::{BehaviorError, BehaviorParams};
 use crate::escape::Escape;
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
-use crate::route::{Route, Router};
+use crate::route::{Route, Router, Side};
+use crate::separation::TurnCheck;
 use crate::steering::{SIDE_MEMORY_S, Steer, SteerRequest, side_of, steer};
 use crate::view::ObstacleView;
 use crate::{
@@ -102,6 +103,8 @@ pub struct LeaderPilot {
     router: Router,
     /// Whether the leader heads along its route rather than the goal's bearing.
     routing: bool,
+    /// The side its route has been going round, kept unless the other is much shorter.
+    route_side: Option<Side>,
 }
 
 impl LeaderPilot {
@@ -157,6 +160,7 @@ impl LeaderPilot {
             trapped_since_s: None,
             router: Router::default(),
             routing: false,
+            route_side: None,
             setup,
             params,
         })
@@ -308,6 +312,8 @@ impl LeaderPilot {
             return (bearing, false);
         }
         self.routing = true;
+        // Changing sides means turning round: the toll is half a turning circle.
+        let toll_m = std::f64::consts::PI * self.params.turning_radius;
         let route = self.router.route(
             observation.pose.position,
             self.setup.goal,
@@ -315,11 +321,16 @@ impl LeaderPilot {
             self.view.hull_ids(),
             0.5 * self.narrowest_passage(),
             observation.scan.max_range.max(1.0),
+            self.route_side.map(|side| (side, toll_m)),
         );
         match route {
-            Route::Round { heading, .. } => (heading, true),
+            Route::Round { heading, side, .. } => {
+                self.route_side = Some(side);
+                (heading, true)
+            }
             Route::Direct => {
                 self.routing = false;
+                self.route_side = None;
                 (bearing, false)
             }
             Route::Closed => (bearing, false),
@@ -402,9 +413,19 @@ impl Pilot for LeaderPilot {
             let straight_clear = clear_along(&self.view, bearing);
             let was_routing = self.routing;
             let (goal_heading, routed) = self.aim(observation, bearing, straight_clear);
-            // Along a route taken up before this decision, its heading is the one judged clear.
+            // Along a route taken up before this decision, its heading is the one judged clear,
+            // and the turn onto it too (a route may bend more sharply than the leader turns).
             let clear = if routed && was_routing {
-                clear_along(&self.view, goal_heading)
+                clear_along(&self.view, goal_heading) && {
+                    let mut limits = self.params.separation_limits(self.params.min_speed);
+                    limits.clearance = half_width;
+                    TurnCheck::new(&pose, observation.speed, self.view.points(), &limits).clear(
+                        Command {
+                            speed,
+                            heading: goal_heading,
+                        },
+                    )
+                }
             } else {
                 straight_clear
             };

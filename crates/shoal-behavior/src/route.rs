@@ -9,7 +9,7 @@
 //! bearing itself, so in open water the method is the paper's.
 
 use pathfinding::prelude::astar;
-use shoal_geom::{DVec2, Hull, heading_of};
+use shoal_geom::{DVec2, Hull, angle_diff, heading_of};
 
 /// The grid's cell, m: fine enough that a passage the group fits through shows as free cells
 /// (the disc is shrunk by [`CELL_SLACK`] cells to make sure of it), coarse enough that a search
@@ -25,6 +25,9 @@ const HALF_SPAN_M: f64 = 160.0;
 /// A route is not worth searching for a disc narrower than this share of the one asked for
 /// (the vehicle already closer to something than that): the planner's tight water decides.
 const MIN_DISC_SHARE: f64 = 0.5;
+/// The straight way is open when it keeps the leg's radius to within this, m: the distances
+/// come from an iterative query whose precision is far finer.
+const LEG_TOLERANCE_M: f64 = 1e-6;
 /// Path costs in millimetres, so that the search runs on integers.
 const MM: f64 = 1000.0;
 /// Within this much beyond the disc, a cell costs more the nearer it is to an obstacle, m: the
@@ -35,6 +38,10 @@ const INFLATION_M: f64 = 10.0;
 /// falls linearly to nothing at [`INFLATION_M`] beyond it).
 const INFLATION_COST: f64 = 2.0;
 
+/// Which way round the obstacle across the goal's bearing a route goes: the sign of its first
+/// heading's angle from the bearing (positive: to port, counter-clockwise).
+pub(crate) type Side = f64;
+
 /// What the route says of the way to the goal.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Route {
@@ -42,7 +49,11 @@ pub(crate) enum Route {
     Direct,
     /// The straight line is closed; the way round starts along this heading, rad, and is this
     /// long to the goal, m.
-    Round { heading: f64, length_m: f64 },
+    Round {
+        heading: f64,
+        length_m: f64,
+        side: Side,
+    },
     /// No way is open on the grid (or the vehicle is too close to something to search one).
     Closed,
 }
@@ -63,6 +74,10 @@ pub(crate) struct Router {
     /// The radius a straight leg must keep, m: the disc before its shrinking for the grid, so
     /// that a gap the group does not fit through is never taken for a straight way.
     leg: f64,
+    /// Cells of the toll line (see [`Router::route`]'s `keep`).
+    tolled: Vec<bool>,
+    /// The toll in path cost, mm.
+    toll: u64,
     path: Vec<DVec2>,
 }
 
@@ -73,6 +88,13 @@ const EXIT: Node = u32::MAX;
 impl Router {
     /// The route from `from` to `goal` for a disc of radius `clearance` round the `hulls`
     /// (those listed in `ids`), its first leg pulled straight for at most `lookahead` m.
+    ///
+    /// With `keep = Some((side, toll_m))` a route round the other side costs `toll_m` more: a
+    /// toll line runs from where the goal's bearing first meets an obstacle to the window's edge
+    /// on that other side, which every way round that side must cross. As more of an obstacle
+    /// comes into view the shorter side can change from one decision to the next; without the
+    /// toll the vehicle would swing from one to the other and go round neither.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn route(
         &mut self,
         from: DVec2,
@@ -81,6 +103,7 @@ impl Router {
         ids: &[usize],
         clearance: f64,
         lookahead: f64,
+        keep: Option<(Side, f64)>,
     ) -> Route {
         if !(from.is_finite() && goal.is_finite() && clearance > 0.0) {
             return Route::Direct;
@@ -100,15 +123,22 @@ impl Router {
         let Some(start) = self.cell_of(from) else {
             return Route::Direct;
         };
-        // The straight line, up to the goal or the window's edge.
+        // The straight line, up to the goal or the window's edge, measured on the hulls
+        // themselves: a cell's centre may lie farther from the line than a gap's margin.
         let end = self.clip(from, goal);
-        if self.line_free(from, end) {
+        let leg = self.leg;
+        let straight_free = Hull::from_points(&[from, end]).is_none_or(|line| {
+            ids.iter()
+                .all(|&i| !hulls[i].gap_at_most(&line, leg - LEG_TOLERANCE_M))
+        });
+        if straight_free {
             return Route::Direct;
         }
         let goal_cell = self.cell_of(goal);
         if let Some(g) = goal_cell {
             self.clear[g as usize] = self.disc;
         }
+        self.lay_toll(from, end, keep);
         let n = self.n as i64;
         let straight = (CELL_M * MM).round() as u64;
         let diagonal = (CELL_M * std::f64::consts::SQRT_2 * MM).round() as u64;
@@ -180,9 +210,52 @@ impl Router {
         let Some(aim) = self.pulled(from, lookahead) else {
             return Route::Closed;
         };
+        let heading = heading_of(aim - from);
         Route::Round {
-            heading: heading_of(aim - from),
+            heading,
             length_m: cost as f64 / MM,
+            side: angle_diff(heading, heading_of(goal - from)).signum(),
+        }
+    }
+
+    /// Marks the toll line for `keep` (none without it): from the first point of the segment
+    /// `from`-`end` nearer an obstacle than a leg may come, square to the segment toward the side
+    /// not kept, to the window's edge; two cells wide, so that no diagonal step slips through.
+    fn lay_toll(&mut self, from: DVec2, end: DVec2, keep: Option<(Side, f64)>) {
+        self.tolled.clear();
+        self.tolled.resize(self.n * self.n, false);
+        self.toll = 0;
+        let Some((side, toll_m)) = keep.filter(|(side, toll)| *side != 0.0 && *toll > 0.0) else {
+            return;
+        };
+        let own = self.cell_of(from);
+        let steps = (from.distance(end) / (0.5 * CELL_M)).ceil().max(1.0) as usize;
+        let Some(hit) = (1..=steps)
+            .map(|k| from.lerp(end, k as f64 / steps as f64))
+            .find(|&p| {
+                self.cell_of(p)
+                    .is_some_and(|c| Some(c) != own && self.clear[c as usize] < self.leg)
+            })
+        else {
+            return;
+        };
+        self.toll = (toll_m * MM).round() as u64;
+        let along = (end - from).normalize_or_zero();
+        // Square to the bearing, away from the side kept.
+        let away = DVec2::new(along.y, -along.x) * side;
+        let length = 2.0 * HALF_SPAN_M * std::f64::consts::SQRT_2;
+        let steps = (length / (0.5 * CELL_M)).ceil() as usize;
+        for k in 0..=steps {
+            let p = hit + away * (k as f64 * 0.5 * CELL_M);
+            let Some(c) = self.cell_of(p) else {
+                break;
+            };
+            let (i, j) = (c as usize % self.n, c as usize / self.n);
+            for (a, b) in [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)] {
+                if a < self.n && b < self.n {
+                    self.tolled[b * self.n + a] = true;
+                }
+            }
         }
     }
 
@@ -191,10 +264,12 @@ impl Router {
         self.clear[k] < self.disc
     }
 
-    /// The cost of a step of `step` into cell `k` (see [`INFLATION_COST`]).
+    /// The cost of a step of `step` into cell `k` (see [`INFLATION_COST`]), and the toll on the
+    /// toll line.
     fn step_cost(&self, k: usize, step: u64) -> u64 {
         let shortfall = ((self.disc + INFLATION_M - self.clear[k]) / INFLATION_M).clamp(0.0, 1.0);
-        step + (step as f64 * INFLATION_COST * shortfall).round() as u64
+        let toll = if self.tolled[k] { self.toll } else { 0 };
+        step + (step as f64 * INFLATION_COST * shortfall).round() as u64 + toll
     }
 
     /// Each cell's distance to the hulls' outlines, up to the disc plus the inflation.
@@ -334,6 +409,7 @@ mod tests {
             &[0],
             10.2,
             60.0,
+            None,
         );
         assert_eq!(r, Route::Direct);
     }
@@ -353,8 +429,12 @@ mod tests {
             &[0, 1],
             10.2,
             60.0,
+            None,
         );
-        let Route::Round { heading, length_m } = r else {
+        let Route::Round {
+            heading, length_m, ..
+        } = r
+        else {
             panic!("expected a way round, got {r:?}");
         };
         // Round one block or the other: well off the goal's bearing.
@@ -380,7 +460,67 @@ mod tests {
             &[0, 1],
             10.2,
             60.0,
+            None,
         );
         assert_eq!(r, Route::Direct);
+    }
+
+    #[test]
+    fn the_side_kept_is_left_only_for_a_way_shorter_by_more_than_the_toll() {
+        // A wall across the bearing, ending 50 m to port and 70 m to starboard.
+        let wall = Hull::from_points(&[
+            DVec2::new(60.0, -70.0),
+            DVec2::new(65.0, -70.0),
+            DVec2::new(65.0, 50.0),
+            DVec2::new(60.0, 50.0),
+        ])
+        .unwrap();
+        let side_of = |keep| {
+            let mut router = Router::default();
+            match router.route(
+                DVec2::ZERO,
+                DVec2::new(300.0, 0.0),
+                std::slice::from_ref(&wall),
+                &[0],
+                10.2,
+                60.0,
+                keep,
+            ) {
+                Route::Round { side, .. } => side,
+                r => panic!("expected a way round, got {r:?}"),
+            }
+        };
+        // Free to choose: the shorter way, to port.
+        assert_eq!(side_of(None), 1.0);
+        // Kept to starboard at a toll of 80 m: the other way is not 80 m shorter.
+        assert_eq!(side_of(Some((-1.0, 80.0))), -1.0);
+        // A toll of a metre does not outweigh the 20 m more to starboard.
+        assert_eq!(side_of(Some((-1.0, 1.0))), 1.0);
+        // Kept to port: port.
+        assert_eq!(side_of(Some((1.0, 80.0))), 1.0);
+    }
+
+    #[test]
+    fn a_gap_a_little_wider_than_the_disc_is_taken_wherever_the_cells_fall() {
+        // 21 m between the blocks for a disc of 10.2 m: 0.3 m to spare on either side, less
+        // than a cell; the vehicle's offset moves the cells against the gap.
+        let hulls = [
+            square(DVec2::new(60.0, 15.5), 5.0),
+            square(DVec2::new(60.0, -15.5), 5.0),
+        ];
+        for k in 0..10 {
+            let from = DVec2::new(0.25 * k as f64, 0.0);
+            let mut router = Router::default();
+            let r = router.route(
+                from,
+                DVec2::new(500.0, 0.0),
+                &hulls,
+                &[0, 1],
+                10.2,
+                60.0,
+                None,
+            );
+            assert_eq!(r, Route::Direct, "from {from}");
+        }
     }
 }
