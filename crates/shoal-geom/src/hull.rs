@@ -292,6 +292,7 @@ impl Hull {
             &mut scratch.points,
             &mut scratch.simplify,
             Self::SIMPLIFY_TOLERANCE,
+            usize::MAX,
         );
         let points = std::mem::take(&mut scratch.points);
         let hull = Hull::from_points_with(&points, scratch)
@@ -302,15 +303,71 @@ impl Hull {
 
     /// How far inside a merged hull a remembered return may end up, m.
     pub const SIMPLIFY_TOLERANCE: f64 = 0.2;
+
+    /// The exact convex hull of this hull's and `other`'s vertices; `None` when any is not
+    /// finite. The memory gathers a fresh hull's merges in one of these and simplifies once, so
+    /// no return is simplified away twice; [`Hull::simplified`] of it is [`Hull::merged`].
+    pub(crate) fn union_with(&self, other: &Hull, scratch: &mut HullScratch) -> Option<Hull> {
+        let mut points = std::mem::take(&mut scratch.points);
+        points.clear();
+        points.extend_from_slice(self.vertices());
+        points.extend_from_slice(other.vertices());
+        let kind = outline(&points, scratch);
+        scratch.points = points;
+        Some(Self::from_outline(kind?, &scratch.outline))
+    }
+
+    /// This hull simplified as [`Hull::merged`] simplifies (a polygon of more than three vertices
+    /// loses those whose removal cuts less than [`Hull::SIMPLIFY_TOLERANCE`] off), or `None` when
+    /// there is nothing to simplify.
+    pub(crate) fn simplified(&self, scratch: &mut HullScratch) -> Option<Hull> {
+        if !matches!(self.shape, HullShape::Polygon(_)) || self.vertices().len() <= 3 {
+            return None;
+        }
+        let mut points = std::mem::take(&mut scratch.points);
+        points.clear();
+        points.extend_from_slice(self.vertices());
+        simplify(
+            &mut points,
+            &mut scratch.simplify,
+            Self::SIMPLIFY_TOLERANCE,
+            usize::MAX,
+        );
+        let hull = Hull::from_points_with(&points, scratch);
+        scratch.points = points;
+        hull
+    }
+
+    /// When this hull has more than `max_vertices` vertices (at least three), the hull left after
+    /// dropping, one at a time, the vertex whose removal cuts least off; `None` otherwise. A bound
+    /// on the size of any hull, whatever the tolerance would keep; dropping vertices only shrinks
+    /// a hull.
+    pub(crate) fn with_at_most(
+        &self,
+        max_vertices: usize,
+        scratch: &mut HullScratch,
+    ) -> Option<Hull> {
+        let max_vertices = max_vertices.max(3);
+        if self.vertices().len() <= max_vertices {
+            return None;
+        }
+        let mut points = std::mem::take(&mut scratch.points);
+        points.clear();
+        points.extend_from_slice(self.vertices());
+        simplify(&mut points, &mut scratch.simplify, 0.0, max_vertices);
+        let hull = Hull::from_points_with(&points, scratch);
+        scratch.points = points;
+        hull
+    }
 }
 
 /// Drops, one at a time, the vertex whose removal cuts least off the polygon while that cut is
-/// below `tolerance` (never below three vertices). The cut of dropping a vertex is the farthest
+/// below `tolerance` or more than `max_len` vertices are left (never below three vertices). The cut of dropping a vertex is the farthest
 /// any vertex between its two neighbours (itself and those dropped before) stands off the
 /// neighbours' chord, so however many are dropped, every original vertex stays within
 /// `tolerance` of the result. Only the two neighbours of a dropped vertex change their cut, so
 /// only theirs are recomputed.
-fn simplify(v: &mut Vec<DVec2>, scratch: &mut SimplifyScratch, tolerance: f64) {
+fn simplify(v: &mut Vec<DVec2>, scratch: &mut SimplifyScratch, tolerance: f64, max_len: usize) {
     let SimplifyScratch {
         sags,
         original,
@@ -353,7 +410,7 @@ fn simplify(v: &mut Vec<DVec2>, scratch: &mut SimplifyScratch, tolerance: f64) {
                 (0, f64::INFINITY),
                 |b, (i, &d)| if d < b.1 { (i, d) } else { b },
             );
-        if d >= tolerance {
+        if d >= tolerance && v.len() <= max_len {
             break;
         }
         v.remove(i);

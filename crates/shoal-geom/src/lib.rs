@@ -6,6 +6,7 @@
 //! decides from goes through a [`Scan`] and the [`Hull`]s of a [`HullMemory`].
 
 pub mod body;
+mod free_space;
 pub mod hull;
 pub mod math;
 pub mod perception;
@@ -20,7 +21,8 @@ pub use math::{
     wrap_angle,
 };
 pub use perception::{
-    HullMemory, PerceptionConfig, PerceptionError, Sighting, cluster_hulls, cluster_hulls_excluding,
+    FREE_WATER_TOLERANCE, HullMemory, PerceptionConfig, PerceptionError, Sighting, cluster_hulls,
+    cluster_hulls_excluding, free_water_allowance,
 };
 pub use shape::{Obstacle, ObstacleShape, ShapeError};
 pub use sonar::{Scan, SectorLayout, Sonar, SonarConfig, SonarError, SonarHit, SonarNoise};

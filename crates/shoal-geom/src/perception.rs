@@ -1,10 +1,14 @@
-//! Perception: sonar returns in the world frame, clustered, each cluster modelled by its minimum
-//! convex polygon (paper §1), and a memory that keeps recently seen hulls so an obstacle beside the
-//! vehicle does not vanish when it leaves the fan.
+//! Perception: sonar returns in the world frame, clustered, each cluster modelled by minimum
+//! convex polygons (paper §1) that keep out of the water the ping saw free, and a memory that
+//! keeps recently seen hulls so an obstacle beside the vehicle does not vanish when it leaves the
+//! fan.
 
+use crate::free_space::{FreeBuffers, FreeSpace, Points, SplitScratch, split_into};
 use crate::hull::{Hull, HullScratch};
 use crate::math::DVec2;
 use crate::sonar::Scan;
+
+pub use crate::free_space::{FREE_WATER_TOLERANCE, free_water_allowance};
 
 /// A perception parameter out of its range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -75,14 +79,17 @@ impl PerceptionConfig {
 
 /// Splits the scan's returns, taken in beam order, into clusters wherever two consecutive returns
 /// are farther apart than the link distance (widened with range by the adaptive breakpoint rule for
-/// returns of neighbouring beams, see [`PerceptionConfig::min_incidence`]), and returns each
-/// cluster's convex hull.
+/// returns of neighbouring beams, see [`PerceptionConfig::min_incidence`]), and returns the convex
+/// pieces of each cluster: its convex hull, split where it would cover water the ping saw free
+/// (see [`free_water_allowance`]), so a bent, stepped or concave wall becomes several pieces, each
+/// the minimum convex polygon of its own returns, neighbours sharing the return where they meet.
 pub fn cluster_hulls(scan: &Scan, config: &PerceptionConfig) -> Vec<Hull> {
     cluster_hulls_excluding(scan, config, &[], 0.0)
 }
 
 /// [`cluster_hulls`] over the returns farther than `radius` from every point of `exclude` (the
-/// places where the vehicle knows other vehicles are).
+/// places where the vehicle knows other vehicles are); their beams still saw free water up to
+/// them.
 pub fn cluster_hulls_excluding(
     scan: &Scan,
     config: &PerceptionConfig,
@@ -90,24 +97,32 @@ pub fn cluster_hulls_excluding(
     radius: f64,
 ) -> Vec<Hull> {
     let mut hulls = Vec::new();
+    let Buffers { hull, split, free } = &mut Buffers::default();
+    let mut free = FreeSpace::new(scan, exclude, radius, free);
     cluster_into(
-        scan,
-        config,
-        exclude,
-        radius,
-        &mut HullScratch::default(),
-        &mut hulls,
+        scan, config, exclude, radius, &mut free, hull, split, &mut hulls,
     );
     hulls
 }
 
-/// [`cluster_hulls_excluding`], appending to `hulls` and reusing `scratch`.
+/// Buffers reused by every clustering and memory update.
+#[derive(Debug, Clone, Default)]
+struct Buffers {
+    hull: HullScratch,
+    split: SplitScratch,
+    free: FreeBuffers,
+}
+
+/// [`cluster_hulls_excluding`] against the ping's free segments `free`, appending to `hulls`.
+#[allow(clippy::too_many_arguments)]
 fn cluster_into(
     scan: &Scan,
     config: &PerceptionConfig,
     exclude: &[DVec2],
     radius: f64,
-    scratch: &mut HullScratch,
+    free: &mut FreeSpace<'_>,
+    hull: &mut HullScratch,
+    split: &mut SplitScratch,
     hulls: &mut Vec<Hull>,
 ) {
     let beam_width = match scan.layout() {
@@ -116,9 +131,18 @@ fn cluster_into(
         }
         _ => 0.0,
     };
-    let mut cluster = std::mem::take(&mut scratch.points);
+    let mut cluster = std::mem::take(&mut hull.points);
     cluster.clear();
     let mut previous: Option<&crate::sonar::SonarHit> = None;
+    // Whether the cluster's returns are of consecutive beams (no beam between saw past them).
+    let mut gapless = true;
+    let order = |gapless: bool| {
+        if gapless {
+            Points::GaplessChain
+        } else {
+            Points::Any
+        }
+    };
     let r2 = radius * radius;
     // Squared distances below this have a root below the link distance, a hair to spare for
     // rounding: such neighbours link without the root being taken.
@@ -144,15 +168,21 @@ fn cluster_into(
                 0.0
             };
             if d > config.link_distance.max(adaptive) {
-                hulls.extend(Hull::from_points_with(&cluster, scratch));
+                split_into(&cluster, order(gapless), free, split, hull, hulls);
                 cluster.clear();
+                gapless = true;
             }
+        }
+        if let Some(q) = previous
+            && !cluster.is_empty()
+        {
+            gapless &= hit.beam == q.beam + 1;
         }
         cluster.push(hit.point_in_world);
         previous = Some(hit);
     }
-    hulls.extend(Hull::from_points_with(&cluster, scratch));
-    scratch.points = cluster;
+    split_into(&cluster, order(gapless), free, split, hull, hulls);
+    hull.points = cluster;
 }
 
 /// When a remembered hull was first and last seen.
@@ -164,7 +194,8 @@ pub struct Sighting {
     pub last_seen_s: f64,
 }
 
-/// The vehicle's picture of its surroundings: every hull seen within the memory time.
+/// The vehicle's picture of its surroundings: every hull seen within the memory time, none of
+/// them covering water the latest ping saw free, at most [`HullMemory::MAX_HULLS`] of them.
 #[derive(Debug, Clone, Default)]
 pub struct HullMemory {
     config: PerceptionConfig,
@@ -172,19 +203,33 @@ pub struct HullMemory {
     hulls: Vec<Hull>,
     sightings: Vec<Sighting>,
     /// Buffers reused by every update.
-    scratch: HullScratch,
+    buffers: Buffers,
     fresh: Vec<Hull>,
+    pieces: Vec<Hull>,
+    status: Vec<Status>,
 }
 
 impl HullMemory {
+    /// The most hulls remembered: past it, the least recently seen are forgotten first. Far above
+    /// what the bundled scenarios hold (a few tens at most), it bounds what every pilot query costs.
+    pub const MAX_HULLS: usize = 64;
+
+    /// The most vertices a merged hull keeps: past it, the vertices whose removal cuts least off
+    /// are dropped (merging already drops those that cut off less than
+    /// [`Hull::SIMPLIFY_TOLERANCE`], which keeps hulls far below this). A hull fresh from a ping
+    /// has at most one vertex per return.
+    pub const MAX_VERTICES: usize = 64;
+
     /// An empty memory.
     pub fn new(config: PerceptionConfig) -> Result<Self, PerceptionError> {
         Ok(Self {
             config: config.validate()?,
             hulls: Vec::new(),
             sightings: Vec::new(),
-            scratch: HullScratch::default(),
+            buffers: Buffers::default(),
             fresh: Vec::new(),
+            pieces: Vec::new(),
+            status: Vec::new(),
         })
     }
 
@@ -202,8 +247,15 @@ impl HullMemory {
     /// 1. hulls not seen for longer than the memory time are forgotten;
     /// 2. a remembered hull the sonar now sees through (a vertex in the fan with the beams toward
     ///    it reaching well beyond it) is forgotten: it was a moving body or a false return;
-    /// 3. each fresh cluster hull is merged into the remembered hulls within the merge distance,
-    ///    or remembered as a new obstacle.
+    /// 3. each fresh piece is merged into the remembered hulls within the merge distance whose
+    ///    merged hull the ping's free segments do not run through (farther than
+    ///    [`free_water_allowance`]; the others are kept apart), or remembered as a new obstacle;
+    /// 4. a remembered hull no fresh piece merged into that the ping's free segments run through
+    ///    is cut back into pieces of its vertices that they do not, as a cluster is split: it
+    ///    had bridged water no earlier ping showed free;
+    /// 5. past [`HullMemory::MAX_HULLS`], the least recently seen are forgotten.
+    ///
+    /// So after an update no remembered hull covers water the ping saw free.
     pub fn update(&mut self, now_s: f64, scan: &Scan) {
         self.update_excluding(now_s, scan, &[], 0.0);
     }
@@ -211,6 +263,12 @@ impl HullMemory {
     /// [`HullMemory::update`], keeping out of the memory the returns within `radius` of the
     /// points of `exclude` (where the vehicle knows other vehicles are, from their messages).
     pub fn update_excluding(&mut self, now_s: f64, scan: &Scan, exclude: &[DVec2], radius: f64) {
+        let Buffers {
+            hull: scratch,
+            split,
+            free,
+        } = &mut self.buffers;
+        let mut free = FreeSpace::new(scan, exclude, radius, free);
         let mut fresh = std::mem::take(&mut self.fresh);
         fresh.clear();
         cluster_into(
@@ -218,7 +276,9 @@ impl HullMemory {
             &self.config,
             exclude,
             radius,
-            &mut self.scratch,
+            &mut free,
+            scratch,
+            split,
             &mut fresh,
         );
         let memory_s = self.config.memory_s;
@@ -236,18 +296,33 @@ impl HullMemory {
         self.hulls.truncate(kept);
         self.sightings.truncate(kept);
         let merge = self.config.merge_distance;
+        // What became of each hull in this update, index for index.
+        let status = &mut self.status;
+        status.clear();
+        status.resize(self.hulls.len(), Status::Remembered);
         for mut merged in fresh.drain(..) {
             let mut first_seen_s = now_s;
+            let mut took_in = false;
             let mut i = 0;
             while i < self.hulls.len() {
                 // Bounding circles first: the exact gap only for hulls that may be close.
                 let (ca, ra) = self.hulls[i].bounding_circle();
                 let (cb, rb) = merged.bounding_circle();
                 let near = ca.distance(cb) - ra - rb <= merge;
-                if near && self.hulls[i].gap_at_most(&merged, merge) {
-                    let old = self.hulls.swap_remove(i);
+                if near
+                    && self.hulls[i].gap_at_most(&merged, merge)
+                    // Two pieces of a bent wall are near each other, but their hull would
+                    // bridge the bend: they are kept apart. So is a remembered hull the ping
+                    // sees into (it is cut back below).
+                    && let Some(union) = merged
+                        .union_with(&self.hulls[i], scratch)
+                        .filter(|u| free.admits_union(u, [&merged, &self.hulls[i]]))
+                {
+                    self.hulls.swap_remove(i);
                     first_seen_s = first_seen_s.min(self.sightings.swap_remove(i).first_seen_s);
-                    merged = merged.merged_with(&old, &mut self.scratch);
+                    status.swap_remove(i);
+                    merged = union;
+                    took_in = true;
                 } else {
                     i += 1;
                 }
@@ -257,9 +332,98 @@ impl HullMemory {
                 first_seen_s,
                 last_seen_s: now_s,
             });
+            status.push(if took_in {
+                Status::Merged
+            } else {
+                Status::Fresh
+            });
         }
         self.fresh = fresh;
+        for (hull, status) in self.hulls.iter_mut().zip(self.status.iter()) {
+            if *status == Status::Merged {
+                // Simplified once all are in, so that no return is simplified away twice.
+                // Simplifying only shrinks a hull: what the ping admitted stays admitted.
+                if let Some(simple) = hull.simplified(scratch) {
+                    *hull = simple;
+                }
+                if let Some(bounded) = hull.with_at_most(Self::MAX_VERTICES, scratch) {
+                    *hull = bounded;
+                }
+            }
+        }
+        // Fresh and merged hulls were checked against the ping; the others are now.
+        let mut memory = Remembered {
+            hulls: &mut self.hulls,
+            sightings: &mut self.sightings,
+        };
+        memory.cut_back(&self.status, &mut free, split, scratch, &mut self.pieces);
+        while self.hulls.len() > Self::MAX_HULLS {
+            // The first of the least recently seen.
+            let (oldest, _) =
+                self.sightings
+                    .iter()
+                    .enumerate()
+                    .fold((0, f64::INFINITY), |best, (i, s)| {
+                        if s.last_seen_s < best.1 {
+                            (i, s.last_seen_s)
+                        } else {
+                            best
+                        }
+                    });
+            self.hulls.remove(oldest);
+            self.sightings.remove(oldest);
+        }
     }
+}
+
+/// The remembered hulls and, index for index, their sightings.
+struct Remembered<'m> {
+    hulls: &'m mut Vec<Hull>,
+    sightings: &'m mut Vec<Sighting>,
+}
+
+impl Remembered<'_> {
+    /// Replaces, in place, each hull still [`Status::Remembered`] that the ping's free segments
+    /// run through by the pieces of its vertices they do not (each with the hull's sighting).
+    fn cut_back(
+        &mut self,
+        status: &[Status],
+        free: &mut FreeSpace<'_>,
+        split: &mut SplitScratch,
+        scratch: &mut HullScratch,
+        pieces: &mut Vec<Hull>,
+    ) {
+        let Some(first) = (0..self.hulls.len())
+            .position(|i| status[i] == Status::Remembered && !free.admits(&self.hulls[i]))
+        else {
+            return;
+        };
+        let hulls = std::mem::take(self.hulls);
+        let sightings = std::mem::take(self.sightings);
+        for (i, (hull, sighting)) in hulls.into_iter().zip(sightings).enumerate() {
+            if i < first || status[i] != Status::Remembered || free.admits(&hull) {
+                self.hulls.push(hull);
+                self.sightings.push(sighting);
+                continue;
+            }
+            pieces.clear();
+            split_into(hull.vertices(), Points::Any, free, split, scratch, pieces);
+            self.sightings
+                .extend(std::iter::repeat_n(sighting, pieces.len()));
+            self.hulls.append(pieces);
+        }
+    }
+}
+
+/// What became of a hull in a memory update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Status {
+    /// Remembered, and no fresh hull merged into it.
+    Remembered,
+    /// Fresh from this ping, as it came.
+    Fresh,
+    /// Fresh hulls merged into it (not yet simplified).
+    Merged,
 }
 
 /// Whether the scan looked clean through one of the hull's vertices: the beam toward it and both

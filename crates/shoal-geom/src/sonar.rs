@@ -472,6 +472,8 @@ pub struct Scan {
     pub hits: Vec<SonarHit>,
     layout: Option<SectorLayout>,
     beams_per_sector: usize,
+    /// Each beam's unit direction in the world frame, as it was cast.
+    beam_dirs_in_world: Vec<DVec2>,
 }
 
 /// One echo.
@@ -489,6 +491,13 @@ impl Scan {
     /// The sector layout of the sonar that made this scan (`None` for an empty default scan).
     pub fn layout(&self) -> Option<SectorLayout> {
         self.layout
+    }
+
+    /// Each beam's unit direction in the world frame, port to starboard, exactly as it was cast
+    /// (a return is `pose.position + dir * range`); empty for a scan no [`Sonar`] made. With the
+    /// ranges, these are the water the ping saw free: each beam's segment up to its range.
+    pub fn beam_dirs_in_world(&self) -> &[DVec2] {
+        &self.beam_dirs_in_world
     }
 
     /// Whether any beam returned an echo: the paper's "obstacle in the field of view".
@@ -512,6 +521,9 @@ impl Scan {
         debug_assert_eq!(self.beam_ranges.len(), layout.count() * per);
         self.sector_ranges.clear();
         self.hits.clear();
+        self.beam_dirs_in_world.clear();
+        self.beam_dirs_in_world
+            .extend(dirs_in_body.iter().map(|&d| world_from_body.rotate(d)));
         let origin = self.pose.position;
         // Chunks, not an index modulo beams-per-sector: that division dominated the loop; three
         // beams (the default) unrolled, the same fold from infinity.
@@ -538,12 +550,14 @@ impl Scan {
                 .iter()
                 .position(|&h| !h)
                 .map_or(hit.len(), |n| start + n);
-            let run = ranges[start..end].iter().zip(&dirs_in_body[start..end]);
+            let run = ranges[start..end]
+                .iter()
+                .zip(&self.beam_dirs_in_world[start..end]);
             self.hits
                 .extend(run.enumerate().map(|(i, (&range, &dir))| SonarHit {
                     beam: start + i,
                     range,
-                    point_in_world: origin + world_from_body.rotate(dir) * range,
+                    point_in_world: origin + dir * range,
                 }));
             from = end;
         }

@@ -1,0 +1,293 @@
+//! Hulls never cover water the ping saw free: generated bent, stepped and concave walls (chains of
+//! 2-6 straight segments, each a thin rectangle, with random turns) scanned by the real sonar
+//! from random poses, one ping at a time and through the memory.
+
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use shoal_geom::{
+    DVec2, Hull, HullMemory, Obstacle, PerceptionConfig, Pose, Scan, Sonar, SonarConfig, World,
+    cluster_hulls, free_water_allowance,
+};
+
+/// Thickness of a generated wall, m.
+const WALL_THICKNESS: f64 = 2.0;
+
+fn sonar() -> Sonar {
+    Sonar::new(SonarConfig::default()).unwrap()
+}
+
+/// How far beam `k`'s free segment runs through the hull past its allowance, m (0 when within
+/// it), by parry's ray casts (from the sonar forward, and from the segment's end back):
+/// independent of the code under test.
+fn free_run_excess(scan: &Scan, k: usize, hull: &Hull) -> f64 {
+    let origin = scan.pose.position;
+    let dir = scan.beam_dirs_in_world()[k];
+    let length = scan.beam_ranges[k];
+    let Some(t_in) = hull.cast_ray(origin, dir, length) else {
+        return 0.0;
+    };
+    let end = origin + dir * length;
+    let back = hull.cast_ray(end, -dir, length).unwrap_or(0.0);
+    let inside = (length - t_in - back).max(0.0);
+    let beam_width = scan.layout().unwrap().opening() / scan.beam_ranges.len() as f64;
+    (inside - free_water_allowance(t_in, beam_width)).max(0.0)
+}
+
+/// The farthest any free segment of the scan runs through any of the hulls past its allowance, m
+/// (only polygons have an interior to run through).
+fn worst_free_run(scan: &Scan, hulls: &[Hull]) -> f64 {
+    let mut worst = 0.0f64;
+    for hull in hulls.iter().filter(|h| h.vertices().len() >= 3) {
+        for k in 0..scan.beam_ranges.len() {
+            worst = worst.max(free_run_excess(scan, k, hull));
+        }
+    }
+    worst
+}
+
+/// A chain of straight walls from a start point, each turning from the last by its angle; each
+/// segment is a rectangle reaching half the thickness past its ends, so the joints are closed.
+#[derive(Debug, Clone)]
+struct Chain {
+    vertices: Vec<DVec2>,
+}
+
+impl Chain {
+    fn obstacles(&self) -> Vec<Obstacle> {
+        self.vertices
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                let half = DVec2::new(
+                    0.5 * a.distance(b) + 0.5 * WALL_THICKNESS,
+                    0.5 * WALL_THICKNESS,
+                );
+                Obstacle::rect(0.5 * (a + b), half, shoal_geom::heading_of(b - a)).unwrap()
+            })
+            .collect()
+    }
+
+    /// A point on segment `i` at fraction `t`.
+    fn point(&self, i: usize, t: f64) -> DVec2 {
+        let i = i % (self.vertices.len() - 1);
+        self.vertices[i].lerp(self.vertices[i + 1], t)
+    }
+}
+
+/// Chains of 2-6 segments, 8-40 m long, turning by steps, bends, right angles and U-turns.
+fn chain() -> impl Strategy<Value = Chain> {
+    let turn = prop_oneof![
+        -0.35..0.35f64,                    // bends
+        Just(std::f64::consts::FRAC_PI_2), // L, steps
+        Just(-std::f64::consts::FRAC_PI_2),
+        (1.2..1.9f64), // sharp corners
+        (-1.9..-1.2f64),
+    ];
+    (
+        -3.2..3.2f64,
+        prop::collection::vec((8.0..40.0f64, turn), 2..=6),
+    )
+        .prop_map(|(heading, segments)| {
+            let mut p = DVec2::ZERO;
+            let mut h = heading;
+            let mut vertices = vec![p];
+            for (length, turn) in segments {
+                p += DVec2::from_angle(h) * length;
+                vertices.push(p);
+                h += turn;
+            }
+            Chain { vertices }
+        })
+}
+
+/// A pose looking at the chain: 3-40 m off a point of it, on either side, facing that point give
+/// or take 60 degrees. `None` when it falls inside a wall.
+fn pose_near(chain: &Chain, world: &World, pick: (usize, f64, f64, f64, f64)) -> Option<Pose> {
+    let (segment, t, off, side, aim) = pick;
+    let target = chain.point(segment, t);
+    let i = segment % (chain.vertices.len() - 1);
+    let along = (chain.vertices[i + 1] - chain.vertices[i]).normalize();
+    let position = target + along.perp() * side.signum() * off;
+    if world.obstacles().iter().any(|o| o.contains(position)) {
+        return None;
+    }
+    let heading = shoal_geom::heading_of(target - position) + aim;
+    Some(Pose::new(position, heading))
+}
+
+fn pick() -> impl Strategy<Value = (usize, f64, f64, f64, f64)> {
+    (
+        0..6usize,
+        0.0..1.0f64,
+        3.0..40.0f64,
+        -1.0..1.0f64,
+        -1.05..1.05f64,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// One ping: no free segment runs through a hull deeper than the tolerance, and every return
+    /// lies in or on a hull.
+    #[test]
+    fn hulls_of_one_ping_keep_out_of_its_free_water(chain in chain(), pick in pick()) {
+        let world = World::new(chain.obstacles());
+        let Some(pose) = pose_near(&chain, &world, pick) else { return Ok(()) };
+        let scan = sonar().scan(&world, &[], &pose, &mut ChaCha8Rng::seed_from_u64(0));
+        let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
+        let worst = worst_free_run(&scan, &hulls);
+        prop_assert!(worst <= 1e-6, "a free segment runs {worst} m too far through a hull");
+        for hit in &scan.hits {
+            let d = hulls.iter().map(|h| h.distance_to_point(hit.point_in_world)).fold(f64::INFINITY, f64::min);
+            prop_assert!(d < 1e-6, "return {:?} is {d} m from every hull", hit.point_in_world);
+        }
+        // Same inputs, same hulls, bit for bit.
+        let again = cluster_hulls(&scan, &PerceptionConfig::default());
+        prop_assert_eq!(bits(&hulls), bits(&again));
+    }
+
+    /// Several pings through the memory, from poses along and around the chain: after each, no
+    /// free segment of that ping runs through a remembered hull deeper than the tolerance, and
+    /// each of its returns lies within the merge simplification of a remembered hull.
+    #[test]
+    fn memory_keeps_out_of_the_latest_free_water(
+        chain in chain(),
+        picks in prop::collection::vec(pick(), 2..8),
+    ) {
+        let world = World::new(chain.obstacles());
+        let sonar = sonar();
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+        let mut t = 0.0;
+        for pick in picks {
+            let Some(pose) = pose_near(&chain, &world, pick) else { continue };
+            let scan = sonar.scan(&world, &[], &pose, &mut rng);
+            memory.update(t, &scan);
+            t += 0.5;
+            let worst = worst_free_run(&scan, memory.hulls());
+            prop_assert!(worst <= 1e-6, "a free segment runs {worst} m too far through a remembered hull at t = {t}");
+            for hit in &scan.hits {
+                let d = memory.hulls().iter().map(|h| h.distance_to_point(hit.point_in_world)).fold(f64::INFINITY, f64::min);
+                prop_assert!(d <= Hull::SIMPLIFY_TOLERANCE + 1e-6, "return {:?} is {d} m from every remembered hull", hit.point_in_world);
+            }
+            prop_assert!(memory.hulls().len() <= HullMemory::MAX_HULLS);
+        }
+    }
+
+    /// Convex obstacles seen from outside (any of the generated kinds but the star-shaped
+    /// outlines), and the obstacles of generated worlds, obey the rule too.
+    #[test]
+    fn hulls_of_any_world_keep_out_of_its_free_water(
+        obstacles in prop::collection::vec(crate::obstacle(40.0), 1..6),
+        x in -60.0..60.0f64, y in -60.0..60.0f64, heading in -3.2..3.2f64,
+    ) {
+        let world = World::new(obstacles);
+        let position = DVec2::new(x, y);
+        prop_assume!(!world.obstacles().iter().any(|o| o.contains(position)));
+        let scan = sonar().scan(&world, &[], &Pose::new(position, heading), &mut ChaCha8Rng::seed_from_u64(0));
+        let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
+        let worst = worst_free_run(&scan, &hulls);
+        prop_assert!(worst <= 1e-6, "a free segment runs {worst} m too far through a hull");
+    }
+
+    /// A straight wall (one rectangle) in front of the sonar is one hull, however it is seen.
+    #[test]
+    fn a_straight_wall_is_one_hull(
+        length in 10.0..40.0f64, rotation in -3.2..3.2f64,
+        off in 5.0..30.0f64, along in -0.5..0.5f64, aim in -0.5..0.5f64,
+    ) {
+        let wall = Obstacle::rect(DVec2::ZERO, DVec2::new(0.5 * length, 1.0), rotation).unwrap();
+        let axis = DVec2::from_angle(rotation);
+        let target = axis * along * length;
+        let position = target + axis.perp() * (off + 1.0);
+        let heading = shoal_geom::heading_of(target - position) + aim;
+        let scan = sonar().scan(&World::new(vec![wall]), &[], &Pose::new(position, heading), &mut ChaCha8Rng::seed_from_u64(0));
+        prop_assume!(!scan.hits.is_empty());
+        let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
+        prop_assert_eq!(hulls.len(), 1, "{:?}", hulls.iter().map(|h| h.vertices().to_vec()).collect::<Vec<_>>());
+    }
+
+    /// A cylinder seen from outside is never split for free water: where its returns link, they
+    /// are one hull (pieces split for free water share the return where they meet; clusters the
+    /// link distance separates, at the grazing silhouette of a large one, share none).
+    #[test]
+    fn a_cylinder_is_not_split(radius in 1.0..20.0f64, off in 3.0..35.0f64, bearing in -3.2..3.2f64, aim in -0.9..0.9f64) {
+        let position = DVec2::from_angle(bearing) * (radius + off);
+        let heading = shoal_geom::heading_of(-position) + aim;
+        let world = World::new(vec![Obstacle::circle(DVec2::ZERO, radius).unwrap()]);
+        let scan = sonar().scan(&world, &[], &Pose::new(position, heading), &mut ChaCha8Rng::seed_from_u64(0));
+        let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
+        for (i, a) in hulls.iter().enumerate() {
+            for b in &hulls[i + 1..] {
+                prop_assert!(!a.vertices().iter().any(|v| b.vertices().contains(v)), "split: {:?} and {:?}", a.vertices(), b.vertices());
+            }
+        }
+    }
+}
+
+fn bits(hulls: &[Hull]) -> Vec<Vec<(u64, u64)>> {
+    hulls
+        .iter()
+        .map(|h| {
+            h.vertices()
+                .iter()
+                .map(|p| (p.x.to_bits(), p.y.to_bits()))
+                .collect()
+        })
+        .collect()
+}
+
+/// The narrow waterway's step from the 60 m to the 40 m section (walls as in the scenario): a
+/// vehicle 12 m from the wall before the step, turned 23 degrees toward it, saw the returns of
+/// wall and step as one hull whose edge cut across the inside corner, 1.5 m nearer than the
+/// nearest wall (8.7 m for 10.2 m at 10 m before the step). Now every piece, in one ping or
+/// remembered, keeps within the allowance of the true walls.
+#[test]
+fn the_step_into_a_narrower_section_is_not_cut_across() {
+    let world = World::new(vec![
+        Obstacle::rect(DVec2::new(75.0, 40.0), DVec2::new(75.0, 10.0), 0.0).unwrap(),
+        Obstacle::rect(DVec2::new(225.0, 30.0), DVec2::new(75.0, 10.0), 0.0).unwrap(),
+    ]);
+    let s = sonar();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let nearest = |hulls: &[Hull], p: DVec2| {
+        hulls
+            .iter()
+            .map(|h| h.distance_to_point(p))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (mut worst_single, mut worst_memory, mut worst_old) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..=60 {
+        // Along y = 18, 12 m from the 60 m section's wall, up to 5 m before the step at x = 150.
+        let pose = Pose::new(DVec2::new(100.0 + 0.75 * k as f64, 18.0), 0.4);
+        let scan = s.scan(&world, &[], &pose, &mut rng);
+        memory.update(0.5 * k as f64, &scan);
+        let truth = world
+            .obstacles()
+            .iter()
+            .map(|o| o.distance_to_point(pose.position))
+            .fold(f64::INFINITY, f64::min);
+        let pieces = cluster_hulls(&scan, &PerceptionConfig::default());
+        worst_single = worst_single.max(truth - nearest(&pieces, pose.position));
+        worst_memory = worst_memory.max(truth - nearest(memory.hulls(), pose.position));
+        // What used to be perceived: one hull of all the returns.
+        let all: Vec<DVec2> = scan.hits.iter().map(|h| h.point_in_world).collect();
+        let old = Hull::from_points(&all).unwrap();
+        worst_old = worst_old.max(truth - old.distance_to_point(pose.position));
+    }
+    assert!(
+        worst_old > 1.5,
+        "the one hull was only {worst_old} m too near"
+    );
+    assert!(
+        worst_single <= 0.5,
+        "a piece is {worst_single} m nearer than the walls"
+    );
+    assert!(
+        worst_memory <= 0.5,
+        "a remembered hull is {worst_memory} m nearer than the walls"
+    );
+}
