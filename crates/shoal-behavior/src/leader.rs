@@ -288,9 +288,14 @@ impl LeaderPilot {
                         width_m: Some(n.width_m),
                     });
                 } else {
-                    // Keep the boundary on the side away from which the leader has been
-                    // avoiding (it turned port of the goal: the obstacle is to starboard).
-                    let side = self.avoid_side.map_or(-1.0, |(_, s)| -s);
+                    // Keep the boundary on the side away from which the leader has been going
+                    // round, by its route or else its avoidance (it turned port of the goal: the
+                    // obstacle is to starboard).
+                    let side = self
+                        .route_side
+                        .filter(|_| self.routing)
+                        .or(self.avoid_side.map(|(_, s)| s))
+                        .map_or(-1.0, |s| -s);
                     self.escape = Some(Escape::new(side, pose.position, rho, false));
                 }
             }
@@ -412,20 +417,24 @@ impl Pilot for LeaderPilot {
             };
             let straight_clear = clear_along(&self.view, bearing);
             let was_routing = self.routing;
-            let (goal_heading, routed) = self.aim(observation, bearing, straight_clear);
-            // Along a route taken up before this decision, its heading is the one judged clear,
-            // and the turn onto it too (a route may bend more sharply than the leader turns).
-            let clear = if routed && was_routing {
-                clear_along(&self.view, goal_heading) && {
-                    let mut limits = self.params.separation_limits(self.params.min_speed);
-                    limits.clearance = half_width;
-                    TurnCheck::new(&pose, observation.speed, self.view.points(), &limits).clear(
-                        Command {
-                            speed,
-                            heading: goal_heading,
-                        },
-                    )
-                }
+            let (route_heading, routed) = self.aim(observation, bearing, straight_clear);
+            // A route heading the leader cannot turn onto without cutting into its corridor (the
+            // way back out of a bay too narrow to turn round in) is no aim; the goal's bearing
+            // is, as in the paper.
+            let turnable = routed && {
+                let mut limits = self.params.separation_limits(self.params.min_speed);
+                limits.clearance = half_width;
+                TurnCheck::new(&pose, observation.speed, self.view.points(), &limits).clear(
+                    Command {
+                        speed,
+                        heading: route_heading,
+                    },
+                )
+            };
+            let goal_heading = if turnable { route_heading } else { bearing };
+            // Along a route taken up before this decision, its heading is the one judged clear.
+            let clear = if turnable && was_routing {
+                clear_along(&self.view, goal_heading)
             } else {
                 straight_clear
             };

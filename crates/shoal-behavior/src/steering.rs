@@ -1,8 +1,8 @@
 //! Around obstacles, as the leader and the followers both do it: the paper's sector planner on
 //! the full clearance corridor; tight water (the safety distance and a small margin) where that
 //! finds nothing or turns far from the goal; the turn the vehicle needs to come round to the
-//! chosen heading; and, with no admissible heading at all, a command that never closes on an
-//! obstacle nearer than the safety distance.
+//! chosen heading; and, with no admissible heading it can turn onto, the turn (or, only when
+//! every turn would touch, the cut thrust) that keeps farthest from what it knows.
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -113,12 +113,10 @@ fn steer_planned(
         && deviation(c.heading) <= detour
     {
         let mut turns = TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(normal));
-        return Steer::Clear(turnable(
-            planner.sector_terms(),
-            &mut turns,
-            request,
-            c.heading,
-        ));
+        return match turnable(planner.sector_terms(), &mut turns, request, c.heading) {
+            Some(heading) => Steer::Clear(heading),
+            None => trapped(planner.sector_terms(), view, request, params),
+        };
     }
     if full.is_ok() {
         terms_out.extend_from_slice(planner.sector_terms());
@@ -131,23 +129,27 @@ fn steer_planned(
         (Ok(c), Ok(t)) if deviation(c.heading) <= deviation(t.heading) + detour => {
             let mut turns =
                 TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(normal));
-            Steer::Clear(turnable(terms_out, &mut turns, request, c.heading))
+            match turnable(terms_out, &mut turns, request, c.heading) {
+                Some(heading) => Steer::Clear(heading),
+                None => trapped(terms_out, view, request, params),
+            }
         }
         (_, Ok(t)) => {
             terms_out.clear();
             let mut turns =
                 TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(tight));
-            Steer::Tight(turnable(
-                planner.sector_terms(),
-                &mut turns,
-                request,
-                t.heading,
-            ))
+            match turnable(planner.sector_terms(), &mut turns, request, t.heading) {
+                Some(heading) => Steer::Tight(heading),
+                None => trapped(planner.sector_terms(), view, request, params),
+            }
         }
         (Ok(c), Err(_)) => {
             let mut turns =
                 TurnCheck::new(&pose, request.speed, view.points(), &turn_limits(normal));
-            Steer::Clear(turnable(terms_out, &mut turns, request, c.heading))
+            match turnable(terms_out, &mut turns, request, c.heading) {
+                Some(heading) => Steer::Clear(heading),
+                None => trapped(terms_out, view, request, params),
+            }
         }
         (Err(_), Err(_)) => {
             terms_out.clear();
@@ -200,13 +202,17 @@ fn committed(terms: &[SectorTerms], request: &SteerRequest, decision: f64) -> f6
 
 /// The planner's `decision` heading (kept on the committed side, see [`committed`]), unless
 /// the turn the vehicle needs to come round to it would take it inside the corridor; then the
-/// best-scoring admissible sector whose turn does not (the planner's own heading if none does).
+/// best-scoring admissible sector whose turn does not. If no turn keeps the corridor, the
+/// planner's heading still, unless its turn would touch an obstacle point
+/// ([`TRAPPED_CONTACT_M`]); then the admissible heading whose turn keeps farthest from them,
+/// and `None` when even that one would touch: no heading the planner offers is a way out the
+/// vehicle can turn onto, and it is trapped.
 fn turnable(
     terms: &[SectorTerms],
     turns: &mut TurnCheck,
     request: &SteerRequest,
     decision: f64,
-) -> f64 {
+) -> Option<f64> {
     let decision = committed(terms, request, decision);
     let mut clear = |heading: f64| {
         turns.clear(Command {
@@ -215,15 +221,30 @@ fn turnable(
         })
     };
     if clear(decision) {
-        return decision;
+        return Some(decision);
     }
     let mut ranked: Vec<&SectorTerms> = terms.iter().filter(|t| t.admissible).collect();
     ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
-    ranked
-        .into_iter()
-        .map(|t| t.heading)
-        .find(|&h| clear(h))
-        .unwrap_or(decision)
+    if let Some(h) = ranked.iter().map(|t| t.heading).find(|&h| clear(h)) {
+        return Some(h);
+    }
+    let mut least = |heading: f64| {
+        turns.least_clearance(Command {
+            speed: request.command_speed,
+            heading,
+        })
+    };
+    if least(decision) >= TRAPPED_CONTACT_M {
+        return Some(decision);
+    }
+    let mut best = (decision, f64::NEG_INFINITY);
+    for t in ranked {
+        let c = least(t.heading);
+        if c > best.1 {
+            best = (t.heading, c);
+        }
+    }
+    (best.1 >= TRAPPED_CONTACT_M).then_some(best.0)
 }
 
 /// No admissible heading even in tight water. A vehicle without brakes cannot stop where it

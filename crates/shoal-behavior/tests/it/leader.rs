@@ -344,18 +344,20 @@ fn boxed_in_reports_no_admissible_heading_without_panicking() {
     let d = t.decision;
     assert_eq!(d.status, PilotStatus::NoAdmissibleHeading);
     assert_sane(&d.command, &params);
-    // Walls 15 m away leave the tight corridor (10.2 m) less than 5 m of free travel: the
-    // leader stops rather than creep toward them.
-    assert_eq!(d.command.speed, 0.0);
     let terms = pilot.sector_terms();
-    assert!(terms.iter().all(|s| !s.admissible && s.range < 5.0));
-    // The way out is the most open sector.
-    let widest = terms.iter().map(|s| s.range).fold(0.0, f64::max);
-    let chosen = terms
-        .iter()
-        .find(|s| s.heading == d.command.heading)
-        .expect("a sector heading");
-    assert_eq!(chosen.range, widest);
+    // Without brakes, cutting the thrust would coast it straight into the wall ahead. The fan
+    // has not yet seen the wall astern, so a hard turn keeps clear of every wall it knows: it
+    // keeps steerage at its minimum speed, toward the most open sector or hard to one side.
+    assert_eq!(d.command.speed, params.min_speed);
+    let most_open = shoal_behavior::most_open(terms, pose.heading);
+    let hard = std::f64::consts::FRAC_PI_2;
+    assert!(
+        [most_open, -hard, hard]
+            .iter()
+            .any(|&h| (h - d.command.heading).abs() < 1e-12),
+        "{}",
+        d.command.heading
+    );
 }
 
 #[test]
