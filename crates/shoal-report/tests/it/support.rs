@@ -30,7 +30,7 @@ pub(crate) const SINGLE_RON: &str = r#"(
     goal: (120.0, 0.0),
     world: (obstacles: [
         Circle(center: (50.0, 1.0), radius: 6.0),
-        Rect(center: (90.0, -30.0), size: (10.0, 4.0), rotation_deg: 30.0),
+        Rect(center: (90.0, -10.0), size: (10.0, 4.0), rotation_deg: 30.0),
     ]),
 )"#;
 
