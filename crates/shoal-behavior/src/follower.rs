@@ -603,7 +603,13 @@ impl Pilot for FollowerPilot {
             let free = self
                 .view
                 .range_along(pose.position, command.heading, tight, max_range);
-            if free < self.params.obstacle_safety.min(max_range) {
+            // The turn onto it as well: a track point well abeam is reached on a turning circle
+            // that may run into what lies ahead.
+            let mut limits = turn_limits;
+            limits.clearance = tight;
+            let turn_clear = TurnCheck::new(&pose, observation.speed, self.view.points(), &limits)
+                .clear(command);
+            if free < self.params.obstacle_safety.min(max_range) || !turn_clear {
                 avoid_toward = Some(command.heading);
                 behavior = BehaviorKind::AvoidObstacle;
             }
