@@ -363,6 +363,7 @@ impl FollowerPilot {
             self.view.points(),
             &self.params.separation_limits(floor),
         );
+        let separated = trapped_speed(status, command, separated);
         self.detour = (separated != command).then_some(separated);
         let separated = stop_short(
             &pose,
@@ -379,6 +380,19 @@ impl FollowerPilot {
             status,
             formation: None,
         }
+    }
+}
+
+/// Trapped, the speed is the one steering chose (it may have cut the thrust to coast clear):
+/// keeping apart may slow the vehicle further, never speed it up.
+fn trapped_speed(status: PilotStatus, chosen: Command, separated: Command) -> Command {
+    if status == PilotStatus::NoAdmissibleHeading {
+        Command {
+            speed: separated.speed.min(chosen.speed),
+            ..separated
+        }
+    } else {
+        separated
     }
 }
 
@@ -555,7 +569,14 @@ impl Pilot for FollowerPilot {
                 Some(command) => (command, BehaviorKind::Follow),
                 None => (toward_slot, BehaviorKind::MoveToGoal),
             }
-        } else if self.reforming && range(&self.view, heading_of(to_target)) >= rho {
+        } else if self.reforming
+            && range(&self.view, heading_of(to_target)) >= rho
+            && turns
+                .get_or_insert_with(|| {
+                    TurnCheck::new(&pose, observation.speed, self.view.points(), &turn_limits)
+                })
+                .clear(toward_slot)
+        {
             (toward_slot, BehaviorKind::Reform)
         } else if ahead || !aligned {
             // The vehicle comes round to the target heading on a turning circle: the arc it
@@ -681,6 +702,7 @@ impl Pilot for FollowerPilot {
             self.view.points(),
             &self.params.separation_limits(floor),
         );
+        let separated = trapped_speed(status, command, separated);
         self.detour = (separated != command).then_some(separated);
         command = stop_short(
             &pose,

@@ -264,27 +264,32 @@ fn trapped(
     limits.clear_ahead = limits.max_speed.max(request.speed) * limits.horizon_s;
     let mut turns = TurnCheck::new(&pose, request.speed, view.points(), &limits);
     let open = most_open(terms, pose.heading);
-    let candidates = [
+    let steerage = [
         open,
         wrap_angle(pose.heading - FRAC_PI_2),
         wrap_angle(pose.heading + FRAC_PI_2),
-    ];
-    let (heading, least) = candidates
+    ]
+    .map(|heading| Command {
+        speed: params.min_speed,
+        heading,
+    });
+    let (best, least) = steerage
         .into_iter()
-        .map(|heading| {
-            let least = turns.least_clearance(Command {
-                speed: params.min_speed,
-                heading,
-            });
-            (heading, least)
-        })
-        .fold((open, f64::NEG_INFINITY), |best, c| {
+        .map(|command| (command, turns.least_clearance(command)))
+        .fold((steerage[0], f64::NEG_INFINITY), |best, c| {
             if c.1 > best.1 { c } else { best }
         });
-    let speed = if least >= TRAPPED_CONTACT_M {
-        params.min_speed
-    } else {
-        0.0
+    // Only when even the best turn would touch is cutting the thrust weighed (the vehicle
+    // coasts on, turning less and less as it slows), and taken if its track keeps farther off.
+    let coast = Command {
+        speed: 0.0,
+        heading: best.heading,
     };
+    let Command { heading, speed } =
+        if least < TRAPPED_CONTACT_M && turns.least_clearance(coast) > least {
+            coast
+        } else {
+            best
+        };
     Steer::Trapped { heading, speed }
 }
