@@ -169,6 +169,43 @@ impl FollowerPilot {
             .count()
     }
 
+    /// `command` kept apart from the other vehicles (`floor`, m/s, the slowest that may choose),
+    /// then stopped short of any it would still run into. Trapped, the
+    /// speed is the one steering chose (it may have cut the thrust to coast clear): keeping
+    /// apart may slow the vehicle further, never speed it up.
+    fn separate(
+        &mut self,
+        pose: &Pose,
+        speed: f64,
+        command: Command,
+        status: PilotStatus,
+        floor: f64,
+    ) -> Command {
+        let limits = self.params.separation_limits(floor);
+        let mut separated = keep_apart(
+            pose,
+            speed,
+            command,
+            self.detour,
+            &self.neighbours,
+            self.view.points(),
+            &limits,
+        );
+        if status == PilotStatus::NoAdmissibleHeading {
+            separated.speed = separated.speed.min(command.speed);
+        }
+        self.detour = (separated != command).then_some(separated);
+        stop_short(
+            pose,
+            speed,
+            separated,
+            &self.neighbours,
+            &limits,
+            self.params.vehicle_spacing,
+            STOP_SHORT_HORIZON_S,
+        )
+    }
+
     /// Following (§2.4-4): drop the trajectory points already passed, aim at the point one
     /// look-ahead down the path, and set the speed by the path distance to the leader.
     fn follow(
@@ -354,45 +391,13 @@ impl FollowerPilot {
         } else {
             self.params.min_speed
         };
-        let separated = keep_apart(
-            &pose,
-            observation.speed,
-            command,
-            self.detour,
-            &self.neighbours,
-            self.view.points(),
-            &self.params.separation_limits(floor),
-        );
-        let separated = trapped_speed(status, command, separated);
-        self.detour = (separated != command).then_some(separated);
-        let separated = stop_short(
-            &pose,
-            observation.speed,
-            separated,
-            &self.neighbours,
-            &self.params.separation_limits(floor),
-            self.params.vehicle_spacing,
-            STOP_SHORT_HORIZON_S,
-        );
+        let separated = self.separate(&pose, observation.speed, command, status, floor);
         Decision {
             command: separated,
             behavior,
             status,
             formation: None,
         }
-    }
-}
-
-/// Trapped, the speed is the one steering chose (it may have cut the thrust to coast clear):
-/// keeping apart may slow the vehicle further, never speed it up.
-fn trapped_speed(status: PilotStatus, chosen: Command, separated: Command) -> Command {
-    if status == PilotStatus::NoAdmissibleHeading {
-        Command {
-            speed: separated.speed.min(chosen.speed),
-            ..separated
-        }
-    } else {
-        separated
     }
 }
 
@@ -693,26 +698,7 @@ impl Pilot for FollowerPilot {
         } else {
             self.params.min_speed
         };
-        let separated = keep_apart(
-            &pose,
-            observation.speed,
-            command,
-            self.detour,
-            &self.neighbours,
-            self.view.points(),
-            &self.params.separation_limits(floor),
-        );
-        let separated = trapped_speed(status, command, separated);
-        self.detour = (separated != command).then_some(separated);
-        command = stop_short(
-            &pose,
-            observation.speed,
-            separated,
-            &self.neighbours,
-            &self.params.separation_limits(floor),
-            self.params.vehicle_spacing,
-            STOP_SHORT_HORIZON_S,
-        );
+        command = self.separate(&pose, observation.speed, command, status, floor);
         Decision {
             command,
             behavior,

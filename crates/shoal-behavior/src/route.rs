@@ -147,39 +147,42 @@ impl Router {
         let found = astar(
             &start,
             |&node| {
-                let mut next: Vec<(Node, u64)> = Vec::with_capacity(9);
-                if node == EXIT {
-                    return next;
-                }
-                let (i, j) = ((node as i64) % n, (node as i64) / n);
-                for (di, dj) in [
-                    (1, 0),
-                    (-1, 0),
-                    (0, 1),
-                    (0, -1),
-                    (1, 1),
-                    (1, -1),
-                    (-1, 1),
-                    (-1, -1),
-                ] {
-                    let (a, b) = (i + di, j + dj);
-                    if a < 0 || b < 0 || a >= n || b >= n {
-                        continue;
+                // At most eight neighbours and the exit, without an allocation per node.
+                let mut next = [(EXIT, 0u64); 9];
+                let mut count = 0;
+                if node != EXIT {
+                    let (i, j) = ((node as i64) % n, (node as i64) / n);
+                    for (di, dj) in [
+                        (1, 0),
+                        (-1, 0),
+                        (0, 1),
+                        (0, -1),
+                        (1, 1),
+                        (1, -1),
+                        (-1, 1),
+                        (-1, -1),
+                    ] {
+                        let (a, b) = (i + di, j + dj);
+                        if a < 0 || b < 0 || a >= n || b >= n {
+                            continue;
+                        }
+                        let k = (b * n + a) as usize;
+                        if !self.blocked(k) {
+                            let step = if di != 0 && dj != 0 {
+                                diagonal
+                            } else {
+                                straight
+                            };
+                            next[count] = (k as Node, self.step_cost(k, step));
+                            count += 1;
+                        }
                     }
-                    let k = (b * n + a) as usize;
-                    if !self.blocked(k) {
-                        let step = if di != 0 && dj != 0 {
-                            diagonal
-                        } else {
-                            straight
-                        };
-                        next.push((k as Node, self.step_cost(k, step)));
+                    if goal_cell.is_none() && (i == 0 || j == 0 || i == n - 1 || j == n - 1) {
+                        next[count] = (EXIT, to_goal(self.center(node)));
+                        count += 1;
                     }
                 }
-                if goal_cell.is_none() && (i == 0 || j == 0 || i == n - 1 || j == n - 1) {
-                    next.push((EXIT, to_goal(self.center(node))));
-                }
-                next
+                next.into_iter().take(count)
             },
             |&node| {
                 if node == EXIT {
