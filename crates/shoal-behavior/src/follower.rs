@@ -14,7 +14,7 @@ use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
 use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart, stop_short};
-use crate::steering::{SIDE_MEMORY_S, Steer, SteerRequest, side_of, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, steer};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -71,7 +71,7 @@ pub struct FollowerPilot {
     /// Where it was at its first decision.
     start: Option<DVec2>,
     /// When the vehicle last avoided, and on which side of its goal heading.
-    avoid_side: Option<(f64, f64)>,
+    avoid_side: SideMemory,
 }
 
 impl FollowerPilot {
@@ -100,7 +100,7 @@ impl FollowerPilot {
             mission_goal: None,
             first_decision_s: None,
             start: None,
-            avoid_side: None,
+            avoid_side: SideMemory::default(),
         })
     }
 
@@ -358,23 +358,18 @@ impl FollowerPilot {
                 safety: self.params.obstacle_safety,
                 tight_safety: self.params.obstacle_safety,
                 max_range,
-                side: self
-                    .avoid_side
-                    .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
-                    .map(|(_, s)| s),
+                side: self.avoid_side.recent(now),
             };
-            match steer(
+            let steered = steer(
                 &mut self.planner,
                 &mut self.view,
                 &self.params,
                 &request,
                 &mut self.terms,
-            ) {
+            );
+            self.avoid_side.note(now, steered, wanted);
+            match steered {
                 Steer::Clear(heading) | Steer::Tight(heading) => {
-                    let side = side_of(heading, wanted);
-                    if side != 0.0 {
-                        self.avoid_side = Some((now, side));
-                    }
                     command = Command {
                         speed: speed.max(self.params.avoid_min_speed),
                         heading,
@@ -649,10 +644,7 @@ impl Pilot for FollowerPilot {
                 safety: self.params.obstacle_safety,
                 tight_safety: self.params.obstacle_safety,
                 max_range,
-                side: self
-                    .avoid_side
-                    .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
-                    .map(|(_, s)| s),
+                side: self.avoid_side.recent(now),
             };
             let steered = steer(
                 &mut self.planner,
@@ -661,12 +653,7 @@ impl Pilot for FollowerPilot {
                 &request,
                 &mut self.terms,
             );
-            if let Steer::Clear(h) | Steer::Tight(h) = steered {
-                let side = side_of(h, request.goal_heading);
-                if side != 0.0 {
-                    self.avoid_side = Some((now, side));
-                }
-            }
+            self.avoid_side.note(now, steered, request.goal_heading);
             match steered {
                 steered @ (Steer::Clear(heading) | Steer::Tight(heading)) => {
                     command.heading = heading;

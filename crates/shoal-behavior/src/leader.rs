@@ -13,7 +13,7 @@ use crate::escape::Escape;
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
 use crate::route::{Route, Router, Side};
 use crate::separation::TurnCheck;
-use crate::steering::{SIDE_MEMORY_S, Steer, SteerRequest, side_of, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, steer};
 use crate::view::ObstacleView;
 use crate::{
     BehaviorKind, Command, Decision, FailureKind, Observation, Pilot, PilotFailure, PilotStatus,
@@ -92,7 +92,7 @@ pub struct LeaderPilot {
     /// The sector terms of the plan behind the latest avoidance decision.
     terms: Vec<SectorTerms>,
     /// When the vehicle last avoided, and on which side of its goal heading.
-    avoid_side: Option<(f64, f64)>,
+    avoid_side: SideMemory,
     /// The escape from a local minimum under way, if any.
     escape: Option<Escape>,
     /// Why the leader gave up, once it has.
@@ -154,7 +154,7 @@ impl LeaderPilot {
             },
             too_narrow: None,
             terms: Vec::new(),
-            avoid_side: None,
+            avoid_side: SideMemory::default(),
             escape: None,
             failure: None,
             trapped_since_s: None,
@@ -294,7 +294,7 @@ impl LeaderPilot {
                     let side = self
                         .route_side
                         .filter(|_| self.routing)
-                        .or(self.avoid_side.map(|(_, s)| s))
+                        .or(self.avoid_side.last())
                         .map_or(-1.0, |s| -s);
                     self.escape = Some(Escape::new(side, pose.position, rho, false));
                 }
@@ -482,10 +482,7 @@ impl Pilot for LeaderPilot {
                     safety: self.safety_distance(),
                     tight_safety: self.tight_safety(),
                     max_range,
-                    side: self
-                        .avoid_side
-                        .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
-                        .map(|(_, s)| s),
+                    side: self.avoid_side.recent(now),
                 };
                 let steered = steer(
                     &mut self.planner,
@@ -494,12 +491,7 @@ impl Pilot for LeaderPilot {
                     &request,
                     &mut self.terms,
                 );
-                if let Steer::Clear(h) | Steer::Tight(h) = steered {
-                    let side = side_of(h, request.goal_heading);
-                    if side != 0.0 {
-                        self.avoid_side = Some((now, side));
-                    }
-                }
+                self.avoid_side.note(now, steered, request.goal_heading);
                 match steered {
                     Steer::Clear(heading) => (
                         Command { speed, heading },

@@ -166,11 +166,40 @@ fn steer_planned(
 const COMMIT_SCORE: f64 = 0.05;
 
 /// How long the side of an avoidance is remembered, s: past this the vehicle chooses afresh.
-pub(crate) const SIDE_MEMORY_S: f64 = 10.0;
+const SIDE_MEMORY_S: f64 = 10.0;
+
+/// The side of its goal heading a vehicle last avoided on (+1 port, -1 starboard), and when.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct SideMemory(Option<(f64, f64)>);
+
+impl SideMemory {
+    /// The side, while it is recent enough to keep to ([`SIDE_MEMORY_S`]): the request's `side`.
+    pub(crate) fn recent(&self, now: f64) -> Option<f64> {
+        self.0
+            .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
+            .map(|(_, side)| side)
+    }
+
+    /// The last side, however long ago.
+    pub(crate) fn last(&self) -> Option<f64> {
+        self.0.map(|(_, side)| side)
+    }
+
+    /// Remembers, from `now`, the side of `goal_heading` that `steered` went to (nothing for a
+    /// trapped vehicle, or a heading on the goal heading itself).
+    pub(crate) fn note(&mut self, now: f64, steered: Steer, goal_heading: f64) {
+        if let Steer::Clear(heading) | Steer::Tight(heading) = steered {
+            let side = side_of(heading, goal_heading);
+            if side != 0.0 {
+                self.0 = Some((now, side));
+            }
+        }
+    }
+}
 
 /// Which side of the goal heading `heading` lies on: +1 port, -1 starboard, 0 on it (within a
 /// degree).
-pub(crate) fn side_of(heading: f64, goal_heading: f64) -> f64 {
+fn side_of(heading: f64, goal_heading: f64) -> f64 {
     let d = angle_diff(heading, goal_heading);
     if d.abs() < 1f64.to_radians() {
         0.0
