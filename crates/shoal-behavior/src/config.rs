@@ -90,8 +90,17 @@ pub struct BehaviorParams {
     /// keeping apart (typical 25: the REMUS 100 turns on a 20 m radius at full rudder; a little
     /// wider, so the prediction never promises a turn the autopilot does not deliver).
     pub turning_radius: f64,
+    /// Below this speed the rudder no longer turns the vehicle on `turning_radius`: the circle
+    /// widens as `steerage_speed / speed`, m/s (typical 0.75: the REMUS 100's circle at full
+    /// rudder is 31.7 m in radius at 0.5 m/s and 26.6 m at 0.7 m/s, docs/vehicle.md; 25 m ·
+    /// 0.75 / speed stays above it at every speed down to a stop, where it cannot turn).
+    pub steerage_speed: f64,
     /// How fast the vehicle changes speed, m/s², likewise (typical 0.2).
     pub speed_rate: f64,
+    /// A vehicle without brakes slows down by drag alone: at no more than `coast_drag · speed²`
+    /// (and `speed_rate`), 1/m (typical 0.2: the REMUS 100 with its thrust cut loses speed at
+    /// about 0.23 · speed², docs/vehicle.md), so a slow vehicle coasts on for metres.
+    pub coast_drag: f64,
     /// How far ahead keeping apart predicts the tracks, s (typical 25).
     pub separation_horizon_s: f64,
     /// The lateral margin kept beyond the safety distance in tight water, m (typical 0.2: the
@@ -162,7 +171,9 @@ impl Default for BehaviorParams {
             arrival_radius: 5.0,
             waypoint_radius: 4.0,
             turning_radius: 25.0,
+            steerage_speed: 0.75,
             speed_rate: 0.2,
+            coast_drag: 0.2,
             separation_horizon_s: 25.0,
             tight_margin: 0.2,
             tight_detour_deg: 30.0,
@@ -230,7 +241,9 @@ impl BehaviorParams {
             min_speed,
             max_speed: self.max_speed,
             turning_radius: self.turning_radius,
+            steerage_speed: self.steerage_speed,
             speed_rate: self.speed_rate,
+            coast_drag: self.coast_drag,
             horizon_s: self.separation_horizon_s,
             clearance: self.corridor_half_width(),
             clear_ahead: self.follower_avoid_range,
@@ -272,6 +285,8 @@ impl BehaviorParams {
         }
         let non_negative = [
             ("min_speed", self.min_speed),
+            ("steerage_speed", self.steerage_speed),
+            ("coast_drag", self.coast_drag),
             ("speed_gain", self.speed_gain),
             ("recover_after_s", self.recover_after_s),
             ("lookahead", self.lookahead),

@@ -359,6 +359,7 @@ impl FollowerPilot {
                 tight_safety: self.params.obstacle_safety,
                 max_range,
                 side: self.avoid_side.recent(now),
+                trapped_turn: self.avoid_side.trapped_turn(now),
             };
             let steered = steer(
                 &mut self.planner,
@@ -367,7 +368,7 @@ impl FollowerPilot {
                 &request,
                 &mut self.terms,
             );
-            self.avoid_side.note(now, steered, wanted);
+            self.avoid_side.note(now, &request, steered);
             match steered {
                 Steer::Clear(heading) | Steer::Tight(heading) => {
                     command = Command {
@@ -527,20 +528,28 @@ impl Pilot for FollowerPilot {
             self.params.lookahead
         };
         let aim = target + leader_dir * lookahead;
+        // Signed along-track error: positive when the slot is ahead of the follower.
+        let along = to_target.dot(leader_dir);
+        // A slot at rest is approached at a speed that falls with the distance to it, the
+        // paper's speed law with the leader's speed 0 and the whole distance as the error: a
+        // follower that has passed its slot comes back with way on (at its minimum speed it
+        // would turn on a wide circle, and take minutes for each loop).
+        let error = if broadcast.arrived { rho } else { along };
+        let track_speed = self
+            .params
+            .clamp_speed(leader_speed + self.params.speed_gain * error);
         // A slot at rest inside one of the follower's turning circles cannot be turned onto: it
-        // would circle it for ever. It holds its course until the slot is outside them.
+        // would circle it for ever. It holds its course until the slot is outside them. The
+        // circle is the one at the slower of its speed and the one it is about to take: slow,
+        // a vehicle turns wide.
+        let turn_speed = observation.speed.min(track_speed);
         let target_heading = if broadcast.arrived
-            && inside_turning_circle(&pose, target, self.params.turning_radius)
+            && inside_turning_circle(&pose, target, turn_limits.turning_radius_at(turn_speed))
         {
             observation.course
         } else {
             heading_of(aim - pose.position)
         };
-        // Signed along-track error: positive when the slot is ahead of the follower.
-        let along = to_target.dot(leader_dir);
-        let track_speed = self
-            .params
-            .clamp_speed(leader_speed + self.params.speed_gain * along);
         // "Ahead or behind" is judged along the formation's direction of travel (the leader's
         // heading): the slot is behind when the follower is ahead of it.
         // Once the leader has stopped, waiting for the slot to come up would wait forever: a
@@ -645,6 +654,7 @@ impl Pilot for FollowerPilot {
                 tight_safety: self.params.obstacle_safety,
                 max_range,
                 side: self.avoid_side.recent(now),
+                trapped_turn: self.avoid_side.trapped_turn(now),
             };
             let steered = steer(
                 &mut self.planner,
@@ -653,7 +663,7 @@ impl Pilot for FollowerPilot {
                 &request,
                 &mut self.terms,
             );
-            self.avoid_side.note(now, steered, request.goal_heading);
+            self.avoid_side.note(now, &request, steered);
             match steered {
                 steered @ (Steer::Clear(heading) | Steer::Tight(heading)) => {
                     command.heading = heading;

@@ -421,16 +421,17 @@ impl Pilot for LeaderPilot {
             // A route heading the leader cannot turn onto without cutting into its corridor (the
             // way back out of a bay too narrow to turn round in) is no aim; the goal's bearing
             // is, as in the paper.
-            let turnable = routed && {
-                let mut limits = self.params.separation_limits(self.params.min_speed);
-                limits.clearance = half_width;
-                TurnCheck::new(&pose, observation.speed, self.view.points(), &limits).clear(
-                    Command {
-                        speed,
-                        heading: route_heading,
-                    },
-                )
+            let mut limits = self.params.separation_limits(self.params.min_speed);
+            limits.clearance = half_width;
+            let mut turns: Option<TurnCheck> = None;
+            let mut turn_clear = |view: &ObstacleView, heading: f64| {
+                turns
+                    .get_or_insert_with(|| {
+                        TurnCheck::new(&pose, observation.speed, view.points(), &limits)
+                    })
+                    .clear(Command { speed, heading })
             };
+            let turnable = routed && turn_clear(&self.view, route_heading);
             let goal_heading = if turnable { route_heading } else { bearing };
             // Along a route taken up before this decision, its heading is the one judged clear.
             let clear = if turnable && was_routing {
@@ -445,7 +446,9 @@ impl Pilot for LeaderPilot {
                     + BOUNDARY_EXTRA_M;
                 e.heading(&pose, self.view.points(), desired, desired + max_range)
             });
-            if clear && escape_heading.is_none() {
+            // Rule a) with the turn the vehicle needs to come round to the goal heading: a clear
+            // line ahead is no way to go when the arc onto it cuts into the corridor.
+            if clear && escape_heading.is_none() && turn_clear(&self.view, goal_heading) {
                 (
                     Command {
                         speed,
@@ -483,6 +486,7 @@ impl Pilot for LeaderPilot {
                     tight_safety: self.tight_safety(),
                     max_range,
                     side: self.avoid_side.recent(now),
+                    trapped_turn: self.avoid_side.trapped_turn(now),
                 };
                 let steered = steer(
                     &mut self.planner,
@@ -491,7 +495,7 @@ impl Pilot for LeaderPilot {
                     &request,
                     &mut self.terms,
                 );
-                self.avoid_side.note(now, steered, request.goal_heading);
+                self.avoid_side.note(now, &request, steered);
                 match steered {
                     Steer::Clear(heading) => (
                         Command { speed, heading },

@@ -54,10 +54,17 @@ pub struct SeparationLimits {
     pub min_speed: f64,
     /// The fastest speed the filter may command, m/s.
     pub max_speed: f64,
-    /// The radius of the vehicle's tightest turn, m: its yaw rate is at most speed / radius.
+    /// The radius of the vehicle's tightest turn at speed, m: its yaw rate is at most speed /
+    /// radius.
     pub turning_radius: f64,
+    /// Below this speed the rudder no longer holds the vehicle on that circle: the circle
+    /// widens as `steerage_speed / speed`, m/s. See [`SeparationLimits::max_yaw_rate`].
+    pub steerage_speed: f64,
     /// How fast the vehicle changes speed, m/s².
     pub speed_rate: f64,
+    /// Without brakes a vehicle loses speed only to drag: it slows by at most
+    /// `coast_drag · speed²`, 1/m, and by no more than `speed_rate` either.
+    pub coast_drag: f64,
     /// How far ahead tracks are predicted, s.
     pub horizon_s: f64,
     /// How far from obstacles a turn made to keep apart must keep the vehicle, m (D_min plus
@@ -69,6 +76,25 @@ pub struct SeparationLimits {
 }
 
 impl SeparationLimits {
+    /// The fastest the vehicle can turn at `speed` (m/s, finite and >= 0), rad/s: speed over the
+    /// turning radius, which widens below the steerage speed (a rudder's force goes with the
+    /// square of the speed through the water), so a slow vehicle turns slowly and a stopped one
+    /// not at all.
+    pub fn max_yaw_rate(&self, speed: f64) -> f64 {
+        (speed / self.turning_radius_at(speed)).max(0.0)
+    }
+
+    /// The radius of the tightest turn at `speed` (m/s, finite and >= 0), m: infinite at rest.
+    pub fn turning_radius_at(&self, speed: f64) -> f64 {
+        self.turning_radius * (self.steerage_speed / speed).max(1.0)
+    }
+
+    /// The most the vehicle can slow down at `speed` (m/s, finite and >= 0) in one second, m/s:
+    /// the speed rate, or drag alone where drag is weaker (it coasts on).
+    pub fn max_deceleration(&self, speed: f64) -> f64 {
+        self.speed_rate.min(self.coast_drag * speed * speed)
+    }
+
     /// How far from the vehicle [`keep_apart`] looks for obstacle points when it sails at
     /// `speed`, m: as far as the vehicle could get within the horizon, plus the clearance.
     pub fn obstacle_reach(&self, speed: f64) -> f64 {
@@ -488,14 +514,15 @@ impl<'a> Prediction<'a> {
         self.track.clear();
         for done in 1..=self.steps {
             // `max` also turns a NaN from a non-finite command into "no turn".
-            let max_turn = (speed / self.limits.turning_radius * dt).max(0.0);
+            let max_turn = (self.limits.max_yaw_rate(speed) * dt).max(0.0);
             let error = wrap_angle(command.heading - heading);
             let turn = error.clamp(-max_turn, max_turn);
             if turn != 0.0 {
                 heading = wrap_angle(heading + turn);
                 dir = heading_vector(heading);
             }
-            let change = (command.speed - speed).clamp(-max_accel, max_accel);
+            let max_decel = self.limits.max_deceleration(speed) * dt;
+            let change = (command.speed - speed).clamp(-max_decel, max_accel);
             speed += change;
             let step = dir * (speed * dt);
             position += step;
@@ -643,7 +670,9 @@ mod tests {
             min_speed: 0.5,
             max_speed: 2.5,
             turning_radius: 25.0,
+            steerage_speed: 0.75,
             speed_rate: 0.2,
+            coast_drag: 0.2,
             horizon_s: 15.0,
             clearance: 11.0,
             clear_ahead: 20.0,
@@ -662,6 +691,24 @@ mod tests {
         speed: 1.5,
         heading: 0.0,
     };
+
+    /// A vehicle without brakes coasts on: the prediction of a cut thrust from 1 m/s must not
+    /// stop it sooner than the REMUS 100 stops (8.5 m to 0.1 m/s, docs/vehicle.md).
+    #[test]
+    fn a_cut_thrust_coasts_on_as_far_as_the_vehicle_does() {
+        let limits = SeparationLimits {
+            horizon_s: 60.0,
+            ..limits()
+        };
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let mut prediction = Prediction::new(&pose, 1.0, &[], &limits);
+        prediction.predict(Command {
+            speed: 0.0,
+            heading: 0.0,
+        });
+        let end = prediction.track.last().copied().unwrap_or_default();
+        assert!(end.x > 8.5, "{end}");
+    }
 
     #[test]
     fn far_away_changes_nothing() {
@@ -785,13 +832,15 @@ mod tests {
         };
         let mut track = Vec::new();
         for _ in 0..steps {
-            let max_turn = (speed / limits.turning_radius * dt).max(0.0);
+            let radius = limits.turning_radius * (limits.steerage_speed / speed).max(1.0);
+            let max_turn = (speed / radius * dt).max(0.0);
             let turn = wrap_angle(command.heading - heading).clamp(-max_turn, max_turn);
             if turn != 0.0 {
                 heading = wrap_angle(heading + turn);
                 dir = heading_vector(heading);
             }
-            speed += (command.speed - speed).clamp(-limits.speed_rate * dt, limits.speed_rate * dt);
+            let slowing = limits.speed_rate.min(limits.coast_drag * speed * speed);
+            speed += (command.speed - speed).clamp(-slowing * dt, limits.speed_rate * dt);
             let step = dir * (speed * dt);
             position += step;
             track.push((position, step.length()));
@@ -800,6 +849,17 @@ mod tests {
     }
 
     proptest::proptest! {
+        /// Slower never turns tighter, and at rest the vehicle does not turn at all.
+        #[test]
+        fn a_slower_vehicle_never_turns_tighter(a in 0.0..3.0f64, b in 0.0..3.0f64) {
+            let limits = limits();
+            let (slow, fast) = if a <= b { (a, b) } else { (b, a) };
+            proptest::prop_assert!(limits.turning_radius_at(slow) >= limits.turning_radius_at(fast));
+            proptest::prop_assert!(limits.turning_radius_at(fast) >= limits.turning_radius);
+            proptest::prop_assert!(limits.max_deceleration(slow) <= limits.max_deceleration(fast));
+            proptest::prop_assert_eq!(limits.max_yaw_rate(0.0), 0.0);
+        }
+
         /// Once on the commanded heading at the commanded speed the prediction repeats its last
         /// step instead of stepping: the track is still the plainly stepped one, to the bit.
         #[test]

@@ -40,6 +40,9 @@ pub(crate) struct SteerRequest {
     /// The side of the goal heading the vehicle has been avoiding on (+1 port, -1 starboard),
     /// if it has.
     pub(crate) side: Option<f64>,
+    /// The way the vehicle turned when it was last trapped, a moment ago (+1 to port, -1 to
+    /// starboard of its own heading), if it was.
+    pub(crate) trapped_turn: Option<f64>,
 }
 
 /// How a vehicle steers around obstacles at one decision.
@@ -168,30 +171,58 @@ const COMMIT_SCORE: f64 = 0.05;
 /// How long the side of an avoidance is remembered, s: past this the vehicle chooses afresh.
 const SIDE_MEMORY_S: f64 = 10.0;
 
-/// The side of its goal heading a vehicle last avoided on (+1 port, -1 starboard), and when.
+/// How long the way a trapped vehicle turned is kept to, s: a few decisions, so that it does
+/// not swing its rudder from one side to the other while it has hardly turned.
+const TRAPPED_TURN_MEMORY_S: f64 = 5.0;
+
+/// A turn the other way from the one a trapped vehicle has been making is taken only when its
+/// predicted track keeps this much farther from the obstacles, m.
+const TRAPPED_TURN_COMMIT_M: f64 = 2.0;
+
+/// The side of its goal heading a vehicle last avoided on (+1 port, -1 starboard), and when;
+/// and the way it last turned when trapped, and when.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(crate) struct SideMemory(Option<(f64, f64)>);
+pub(crate) struct SideMemory {
+    side: Option<(f64, f64)>,
+    trapped_turn: Option<(f64, f64)>,
+}
 
 impl SideMemory {
     /// The side, while it is recent enough to keep to ([`SIDE_MEMORY_S`]): the request's `side`.
     pub(crate) fn recent(&self, now: f64) -> Option<f64> {
-        self.0
+        self.side
             .filter(|(t, _)| now - t <= SIDE_MEMORY_S)
             .map(|(_, side)| side)
     }
 
     /// The last side, however long ago.
     pub(crate) fn last(&self) -> Option<f64> {
-        self.0.map(|(_, side)| side)
+        self.side.map(|(_, side)| side)
     }
 
-    /// Remembers, from `now`, the side of `goal_heading` that `steered` went to (nothing for a
-    /// trapped vehicle, or a heading on the goal heading itself).
-    pub(crate) fn note(&mut self, now: f64, steered: Steer, goal_heading: f64) {
-        if let Steer::Clear(heading) | Steer::Tight(heading) = steered {
-            let side = side_of(heading, goal_heading);
-            if side != 0.0 {
-                self.0 = Some((now, side));
+    /// The way the vehicle turned when trapped, if that was a moment ago
+    /// ([`TRAPPED_TURN_MEMORY_S`]): the request's `trapped_turn`.
+    pub(crate) fn trapped_turn(&self, now: f64) -> Option<f64> {
+        self.trapped_turn
+            .filter(|(t, _)| now - t <= TRAPPED_TURN_MEMORY_S)
+            .map(|(_, turn)| turn)
+    }
+
+    /// Remembers, from `now`, the side of the request's goal heading that `steered` went to
+    /// (nothing for a heading on the goal heading itself), or, trapped, the way it turned.
+    pub(crate) fn note(&mut self, now: f64, request: &SteerRequest, steered: Steer) {
+        match steered {
+            Steer::Clear(heading) | Steer::Tight(heading) => {
+                let side = side_of(heading, request.goal_heading);
+                if side != 0.0 {
+                    self.side = Some((now, side));
+                }
+            }
+            Steer::Trapped { heading, .. } => {
+                let turn = side_of(heading, request.pose.heading);
+                if turn != 0.0 {
+                    self.trapped_turn = Some((now, turn));
+                }
             }
         }
     }
@@ -232,10 +263,10 @@ fn committed(terms: &[SectorTerms], request: &SteerRequest, decision: f64) -> f6
 /// The planner's `decision` heading (kept on the committed side, see [`committed`]), unless
 /// the turn the vehicle needs to come round to it would take it inside the corridor; then the
 /// best-scoring admissible sector whose turn does not. If no turn keeps the corridor, the
-/// planner's heading still, unless its turn would touch an obstacle point
-/// ([`TRAPPED_CONTACT_M`]); then the admissible heading whose turn keeps farthest from them,
-/// and `None` when even that one would touch: no heading the planner offers is a way out the
-/// vehicle can turn onto, and it is trapped.
+/// admissible heading whose turn keeps farthest from the obstacle points, or the planner's own
+/// where it keeps nearly as far ([`FALLBACK_SLACK_M`]); and `None` when even the farthest would
+/// touch ([`TRAPPED_CONTACT_M`]): no heading the planner offers is a way out the vehicle can
+/// turn onto, and it is trapped.
 fn turnable(
     terms: &[SectorTerms],
     turns: &mut TurnCheck,
@@ -257,23 +288,38 @@ fn turnable(
     if let Some(h) = ranked.iter().map(|t| t.heading).find(|&h| clear(h)) {
         return Some(h);
     }
+    // No admissible heading's turn keeps the corridor: the one whose turn keeps farthest from
+    // what the vehicle knows, or the planner's own where it keeps nearly as far.
     let mut least = |heading: f64| {
         turns.least_clearance(Command {
             speed: request.command_speed,
             heading,
         })
     };
-    if least(decision) >= TRAPPED_CONTACT_M {
-        return Some(decision);
-    }
-    let mut best = (decision, f64::NEG_INFINITY);
+    let own = least(decision);
+    let mut best = (decision, own);
     for t in ranked {
         let c = least(t.heading);
         if c > best.1 {
             best = (t.heading, c);
         }
     }
+    if own >= TRAPPED_CONTACT_M && own >= best.1 - FALLBACK_SLACK_M {
+        return Some(decision);
+    }
     (best.1 >= TRAPPED_CONTACT_M).then_some(best.0)
+}
+
+/// Where no turn keeps the corridor, the planner's own heading is kept over one whose track
+/// keeps farther from the obstacles by less than this, m.
+const FALLBACK_SLACK_M: f64 = 1.0;
+
+/// The turn check over the whole predicted track from the request's pose: as far as the
+/// vehicle could get within the prediction's horizon.
+fn whole_track(request: &SteerRequest, view: &ObstacleView, params: &BehaviorParams) -> TurnCheck {
+    let mut limits = params.separation_limits(params.min_speed);
+    limits.clear_ahead = limits.max_speed.max(request.speed) * limits.horizon_s;
+    TurnCheck::new(&request.pose, request.speed, view.points(), &limits)
 }
 
 /// No admissible heading even in tight water. A vehicle without brakes cannot stop where it
@@ -288,10 +334,7 @@ fn trapped(
     params: &BehaviorParams,
 ) -> Steer {
     let pose = request.pose;
-    let mut limits = params.separation_limits(params.min_speed);
-    // The whole predicted track counts: as far as the vehicle could get within the horizon.
-    limits.clear_ahead = limits.max_speed.max(request.speed) * limits.horizon_s;
-    let mut turns = TurnCheck::new(&pose, request.speed, view.points(), &limits);
+    let mut turns = whole_track(request, view, params);
     let open = most_open(terms, pose.heading);
     let steerage = [
         open,
@@ -302,12 +345,28 @@ fn trapped(
         speed: params.min_speed,
         heading,
     });
-    let (best, least) = steerage
+    // A turn the way the vehicle has been turning counts as a little clearer: swinging from
+    // one side to the other at every decision is no turn at all.
+    let kept = |command: &Command| {
+        request
+            .trapped_turn
+            .is_some_and(|turn| side_of(command.heading, pose.heading) == turn)
+    };
+    let (best, least, _) = steerage
         .into_iter()
-        .map(|command| (command, turns.least_clearance(command)))
-        .fold((steerage[0], f64::NEG_INFINITY), |best, c| {
-            if c.1 > best.1 { c } else { best }
-        });
+        .map(|command| {
+            let least = turns.least_clearance(command);
+            let credit = if kept(&command) {
+                TRAPPED_TURN_COMMIT_M
+            } else {
+                0.0
+            };
+            (command, least, least + credit)
+        })
+        .fold(
+            (steerage[0], f64::NEG_INFINITY, f64::NEG_INFINITY),
+            |best, c| if c.2 > best.2 { c } else { best },
+        );
     // Only when even the best turn would touch is cutting the thrust weighed (the vehicle
     // coasts on, turning less and less as it slows), and taken if its track keeps farther off.
     let coast = Command {

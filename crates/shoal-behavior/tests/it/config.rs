@@ -50,6 +50,8 @@ fn fields_positive() -> Vec<(&'static str, Setter)> {
 fn fields_non_negative() -> Vec<(&'static str, Setter)> {
     vec![
         ("min_speed", |p, v| p.min_speed = v),
+        ("steerage_speed", |p, v| p.steerage_speed = v),
+        ("coast_drag", |p, v| p.coast_drag = v),
         ("speed_gain", |p, v| p.speed_gain = v),
         ("recover_after_s", |p, v| p.recover_after_s = v),
         ("lookahead", |p, v| p.lookahead = v),

@@ -345,10 +345,11 @@ fn boxed_in_reports_no_admissible_heading_without_panicking() {
     assert_eq!(d.status, PilotStatus::NoAdmissibleHeading);
     assert_sane(&d.command, &params);
     let terms = pilot.sector_terms();
-    // Without brakes, cutting the thrust would coast it straight into the wall ahead. The fan
-    // has not yet seen the wall astern, so a hard turn keeps clear of every wall it knows: it
-    // keeps steerage at its minimum speed, toward the most open sector or hard to one side.
-    assert_eq!(d.command.speed, params.min_speed);
+    // The box (30 m across) is narrower than any turning circle the vehicle has: 25 m in
+    // radius at speed, wider as it slows (`steerage_speed`), so every hard turn would run into
+    // a wall. Without brakes it loses speed only to drag, but coasting from 1.5 m/s it stops
+    // within about 12 m (`coast_drag`), short of the wall 15 m ahead: it cuts the thrust.
+    assert_eq!(d.command.speed, 0.0);
     let most_open = shoal_behavior::most_open(terms, pose.heading);
     let hard = std::f64::consts::FRAC_PI_2;
     assert!(
@@ -358,6 +359,32 @@ fn boxed_in_reports_no_admissible_heading_without_panicking() {
         "{}",
         d.command.heading
     );
+}
+
+#[test]
+fn a_long_wall_close_ahead_is_turned_away_from_with_way_on() {
+    // A wall across the whole fan 20 m ahead: less than a turning circle away, but turning
+    // hard to one side at speed keeps off it. The vehicle turns well away, and keeps enough
+    // speed to turn (slowing would widen its circle; coasting would carry it on to the wall).
+    let params = params();
+    let mut pilot = leader_to(p(300.0, 0.0));
+    let walls = vec![Obstacle::rect(p(21.0, 0.0), p(1.0, 300.0), 0.0).expect("rect")];
+    let mut sonar = ScriptedScan::new(walls, SONAR_RANGE, SECTORS);
+    let t = tick(
+        &mut pilot,
+        &mut sonar,
+        0.0,
+        Pose::new(p(0.0, 0.0), 0.0),
+        1.0,
+        &[],
+        &[],
+    );
+    let d = t.decision;
+    assert_eq!(d.status, PilotStatus::Underway, "{d:?}");
+    assert_eq!(d.behavior, BehaviorKind::AvoidObstacle, "{d:?}");
+    assert_sane(&d.command, &params);
+    assert!(d.command.speed >= params.avoid_min_speed, "{d:?}");
+    assert!(d.command.heading.abs() >= 45f64.to_radians(), "{d:?}");
 }
 
 #[test]

@@ -126,8 +126,13 @@ fn a_trap_ends_in_a_named_outcome_without_contact() {
 )";
     let (_, _, m) = run_text(text, &[]);
     assert_eq!(m.collisions, 0, "{}", m.outcome_detail);
+    // Which named outcome depends on what the sonar made of the corners: the perceived end wall
+    // and side wall may leave a gap between their hulls, narrower than the group can take.
     assert!(
-        matches!(m.outcome.as_str(), "no_progress" | "no_admissible_heading"),
+        matches!(
+            m.outcome.as_str(),
+            "no_progress" | "no_admissible_heading" | "passage_too_narrow"
+        ),
         "{}",
         m.outcome_detail
     );
