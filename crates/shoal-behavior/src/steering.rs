@@ -324,9 +324,11 @@ fn whole_track(request: &SteerRequest, view: &ObstacleView, params: &BehaviorPar
 
 /// No admissible heading even in tight water. A vehicle without brakes cannot stop where it
 /// is: with the thrust cut it coasts on, straight, for metres, and without steerage. So it keeps
-/// its minimum speed and turns hard toward whichever side (or the most open sector) its predicted
-/// track keeps farthest from every obstacle it knows; only when even that track would come
-/// within [`TRAPPED_CONTACT_M`] of one does it cut the thrust, the shortest way to lose speed.
+/// way on (its minimum speed, or the avoidance speed where that turns it tighter) and turns hard
+/// toward whichever side (or the most open sector) its predicted track keeps farthest from every
+/// obstacle it knows, the way it began unless the other keeps clearly farther
+/// ([`TRAPPED_TURN_COMMIT_M`]); only when even that track would come within
+/// [`TRAPPED_CONTACT_M`] of one does it cut the thrust, the shortest way to lose speed.
 fn trapped(
     terms: &[SectorTerms],
     view: &ObstacleView,
@@ -336,14 +338,20 @@ fn trapped(
     let pose = request.pose;
     let mut turns = whole_track(request, view, params);
     let open = most_open(terms, pose.heading);
-    let steerage = [
+    // Each turn at the minimum speed, and at the avoidance speed: a slow vehicle turns wide, so
+    // the tighter turn may be the faster one.
+    let headings = [
         open,
         wrap_angle(pose.heading - FRAC_PI_2),
         wrap_angle(pose.heading + FRAC_PI_2),
-    ]
-    .map(|heading| Command {
-        speed: params.min_speed,
-        heading,
+    ];
+    let speeds = [
+        params.min_speed,
+        params.avoid_min_speed.max(params.min_speed),
+    ];
+    let steerage: [Command; 6] = std::array::from_fn(|i| Command {
+        speed: speeds[i / 3],
+        heading: headings[i % 3],
     });
     // A turn the way the vehicle has been turning counts as a little clearer: swinging from
     // one side to the other at every decision is no turn at all.

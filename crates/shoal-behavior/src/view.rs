@@ -9,6 +9,12 @@ use shoal_planner::{corridor_range, corridor_ranges};
 /// vehicle, m: half a hull length plus what a few seconds of dead reckoning can be off by.
 pub const VEHICLE_MASK_RADIUS: f64 = 4.0;
 
+/// A return counts only with support within this distance, m (the perception's default link
+/// distance): the neighbouring return in beam order, or a perceived hull. A lone return is what
+/// a sonar's false returns look like; a real obstacle's is confirmed at the next ping (it is in
+/// the hull memory then, see `shoal_geom::CONFIRM_WITHIN_S`).
+pub(crate) const RETURN_SUPPORT_M: f64 = 3.0;
+
 /// Spacing of the points sampled along a hull's edges, m. A clearance disc of radius R can dip
 /// between two samples by R - sqrt(R^2 - (s/2)^2): 4.5 cm for s = 2 m and R = 11 m.
 const EDGE_SAMPLE_SPACING: f64 = 2.0;
@@ -71,9 +77,24 @@ impl ObstacleView {
         self.hull_ids.clear();
         self.sees_obstacle = false;
         let origin = scan.pose.position;
-        for hit in &scan.hits {
-            if !near_any(hit.point_in_world, vehicles, VEHICLE_MASK_RADIUS) {
-                self.points.push(hit.point_in_world);
+        let support2 = RETURN_SUPPORT_M * RETURN_SUPPORT_M;
+        let hits = &scan.hits;
+        for (i, hit) in hits.iter().enumerate() {
+            let p = hit.point_in_world;
+            if near_any(p, vehicles, VEHICLE_MASK_RADIUS) {
+                continue;
+            }
+            let neighbour = |j: Option<usize>| {
+                j.and_then(|j| hits.get(j))
+                    .is_some_and(|h| h.point_in_world.distance_squared(p) <= support2)
+            };
+            let supported = neighbour(i.checked_sub(1))
+                || neighbour(Some(i + 1))
+                || hulls
+                    .iter()
+                    .any(|h| h.distance_to_point(p) <= RETURN_SUPPORT_M);
+            if supported {
+                self.points.push(p);
                 self.sees_obstacle = true;
             }
         }

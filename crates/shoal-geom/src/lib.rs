@@ -21,8 +21,8 @@ pub use math::{
     wrap_angle,
 };
 pub use perception::{
-    FREE_WATER_TOLERANCE, HullMemory, PerceptionConfig, PerceptionError, Sighting, cluster_hulls,
-    cluster_hulls_excluding, free_water_allowance,
+    CONFIRM_WITHIN_S, FREE_WATER_TOLERANCE, HullMemory, MAX_TENTATIVE, PerceptionConfig,
+    PerceptionError, Sighting, cluster_hulls, cluster_hulls_excluding, free_water_allowance,
 };
 pub use shape::{Obstacle, ObstacleShape, ShapeError};
 pub use sonar::{Scan, SectorLayout, Sonar, SonarConfig, SonarError, SonarHit, SonarNoise};

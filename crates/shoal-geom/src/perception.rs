@@ -207,7 +207,18 @@ pub struct HullMemory {
     fresh: Vec<Hull>,
     pieces: Vec<Hull>,
     status: Vec<Status>,
+    /// Lone returns of recent pings not yet confirmed, and when each was seen.
+    tentative: Vec<(DVec2, f64)>,
 }
+
+/// A lone return (a cluster of one, near nothing remembered) stays tentative until a return of
+/// a later ping within the link distance confirms it, for at most this long, s: a sonar's false
+/// returns (clutter, a fish) seldom come back to the same place, a real obstacle does at the next
+/// ping.
+pub const CONFIRM_WITHIN_S: f64 = 2.0;
+
+/// The most tentative returns kept: past it, the oldest are dropped.
+pub const MAX_TENTATIVE: usize = 1024;
 
 impl HullMemory {
     /// The most hulls remembered: past it, the least recently seen are forgotten first. Far above
@@ -230,6 +241,7 @@ impl HullMemory {
             fresh: Vec::new(),
             pieces: Vec::new(),
             status: Vec::new(),
+            tentative: Vec::new(),
         })
     }
 
@@ -300,9 +312,39 @@ impl HullMemory {
         let status = &mut self.status;
         status.clear();
         status.resize(self.hulls.len(), Status::Remembered);
+        // Lone returns from pings older than the confirmation window are dropped.
+        self.tentative
+            .retain(|(_, seen_s)| now_s - seen_s <= CONFIRM_WITHIN_S);
+        let link = self.config.link_distance;
+        let previously = self.tentative.len();
         for mut merged in fresh.drain(..) {
             let mut first_seen_s = now_s;
             let mut took_in = false;
+            // A lone return near nothing remembered is an obstacle only once a later ping has
+            // a return near it too; until then it waits (its own confirmation, if a later ping
+            // brings one, is the other way round).
+            if let [point] = merged.vertices() {
+                let point = *point;
+                let (ca, ra) = merged.bounding_circle();
+                let remembered = self.hulls.iter().any(|h| {
+                    let (cb, rb) = h.bounding_circle();
+                    ca.distance(cb) - ra - rb <= merge && h.gap_at_most(&merged, merge)
+                });
+                if !remembered {
+                    let confirmed = self.tentative[..previously]
+                        .iter()
+                        .filter(|(p, _)| p.distance(point) <= link)
+                        .map(|(_, seen_s)| *seen_s)
+                        .reduce(f64::min);
+                    match confirmed {
+                        Some(seen_s) => first_seen_s = seen_s,
+                        None => {
+                            self.tentative.push((point, now_s));
+                            continue;
+                        }
+                    }
+                }
+            }
             let mut i = 0;
             while i < self.hulls.len() {
                 // Bounding circles first: the exact gap only for hulls that may be close.
@@ -339,6 +381,10 @@ impl HullMemory {
             });
         }
         self.fresh = fresh;
+        if self.tentative.len() > MAX_TENTATIVE {
+            let excess = self.tentative.len() - MAX_TENTATIVE;
+            self.tentative.drain(..excess);
+        }
         for (hull, status) in self.hulls.iter_mut().zip(self.status.iter()) {
             if *status == Status::Merged {
                 // Simplified once all are in, so that no return is simplified away twice.

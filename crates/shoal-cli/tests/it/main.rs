@@ -214,9 +214,11 @@ fn bad_input_is_one_clear_message_and_a_failing_exit_code() {
 #[test]
 fn compare_writes_tables_with_every_algorithm() {
     let out = scratch("compare");
+    // A scene every algorithm passes (RRT is stuck in single-discrete, APF in single-seamount),
+    // so that the exit code says the comparison was written, not who lost.
     let s = shoal()
         .arg("compare")
-        .arg(scenario("single-discrete"))
+        .arg(scenario("single-mixed"))
         .args(["--algorithms", "proposed,apf,rrt", "--out"])
         .arg(&out)
         .output()

@@ -150,7 +150,8 @@ proptest! {
 
     /// Several pings through the memory, from poses along and around the chain: after each, no
     /// free segment of that ping runs through a remembered hull deeper than the tolerance, and
-    /// each of its returns lies within the merge simplification of a remembered hull.
+    /// each of its returns lies within the merge simplification of a remembered hull, but for a
+    /// lone return (a cluster of one) that waits for a later ping to confirm it.
     #[test]
     fn memory_keeps_out_of_the_latest_free_water(
         chain in chain(),
@@ -168,9 +169,14 @@ proptest! {
             t += 0.5;
             let worst = worst_free_run(&scan, memory.hulls());
             prop_assert!(worst <= 1e-6, "a free segment runs {worst} m too far through a remembered hull at t = {t}");
+            let lone: Vec<DVec2> = cluster_hulls(&scan, &PerceptionConfig::default())
+                .iter()
+                .filter_map(|h| match h.vertices() { [p] => Some(*p), _ => None })
+                .collect();
             for hit in &scan.hits {
                 let d = memory.hulls().iter().map(|h| h.distance_to_point(hit.point_in_world)).fold(f64::INFINITY, f64::min);
-                prop_assert!(d <= Hull::SIMPLIFY_TOLERANCE + 1e-6, "return {:?} is {d} m from every remembered hull", hit.point_in_world);
+                let waits = lone.contains(&hit.point_in_world);
+                prop_assert!(d <= Hull::SIMPLIFY_TOLERANCE + 1e-6 || waits, "return {:?} is {d} m from every remembered hull", hit.point_in_world);
             }
             prop_assert!(memory.hulls().len() <= HullMemory::MAX_HULLS);
         }
@@ -290,4 +296,50 @@ fn the_step_into_a_narrower_section_is_not_cut_across() {
         worst_memory <= 0.5,
         "a remembered hull is {worst_memory} m nearer than the walls"
     );
+}
+
+/// A sonar's false returns in open water (clutter, one beam in twenty) seldom come back to the
+/// same place: held until a later ping confirms them, few become obstacles; taken at their word,
+/// nearly every one would.
+#[test]
+fn lone_false_returns_wait_for_a_confirmation_that_seldom_comes() {
+    let mut config = SonarConfig::default();
+    config.noise.clutter_probability = 0.05;
+    let sonar = Sonar::new(config).unwrap();
+    let world = World::new(Vec::new());
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    let mut false_returns = 0;
+    for k in 0..20 {
+        let scan = sonar.scan(&world, &[], &pose, &mut rng);
+        false_returns += scan.hits.len();
+        memory.update(0.5 * k as f64, &scan);
+    }
+    assert!(false_returns > 100, "{false_returns}");
+    let remembered: usize = memory.hulls().iter().map(|h| h.vertices().len()).sum();
+    assert!(
+        remembered * 10 < false_returns,
+        "{remembered} of {false_returns} false returns remembered"
+    );
+}
+
+/// A real obstacle's lone return (a post seen by one beam) is confirmed by the next ping.
+#[test]
+fn a_lone_return_seen_again_is_remembered() {
+    let world = World::new(vec![Obstacle::circle(DVec2::new(55.0, 0.3), 0.1).unwrap()]);
+    let sonar = sonar();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    let scan = sonar.scan(&world, &[], &pose, &mut rng);
+    let fresh = cluster_hulls(&scan, &PerceptionConfig::default());
+    assert!(
+        matches!(fresh.as_slice(), [h] if h.vertices().len() == 1),
+        "{fresh:?}"
+    );
+    memory.update(0.0, &scan);
+    assert!(memory.hulls().is_empty());
+    memory.update(0.5, &sonar.scan(&world, &[], &pose, &mut rng));
+    assert_eq!(memory.hulls().len(), 1);
 }
