@@ -69,7 +69,8 @@ fn indices_within(
 
 impl ObstacleView {
     /// Rebuilds the view from a scan and the perceived hulls, ignoring returns and hulls within
-    /// [`VEHICLE_MASK_RADIUS`] of the `vehicles`. `reach` is how far from the scan's origin any
+    /// [`VEHICLE_MASK_RADIUS`] of the `vehicles`, and lone returns (no other return or hull
+    /// within `RETURN_SUPPORT_M`, 3 m). `reach` is how far from the scan's origin any
     /// query of the view will look: hulls beyond it are left out, and hull edges are sampled
     /// only within it (a hair beyond, never short of it).
     pub fn update(&mut self, scan: &Scan, hulls: &[Hull], vehicles: &[DVec2], reach: f64) {
