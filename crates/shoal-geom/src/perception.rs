@@ -320,16 +320,11 @@ impl HullMemory {
         for mut merged in fresh.drain(..) {
             let mut first_seen_s = now_s;
             let mut took_in = false;
-            // A lone return near nothing remembered is an obstacle only once a later ping has
-            // a return near it too; until then it waits (its own confirmation, if a later ping
-            // brings one, is the other way round).
+            // A lone return near nothing remembered is an obstacle only once it confirms a
+            // tentative return of an earlier ping; until then it waits to be confirmed itself.
             if let [point] = merged.vertices() {
                 let point = *point;
-                let (ca, ra) = merged.bounding_circle();
-                let remembered = self.hulls.iter().any(|h| {
-                    let (cb, rb) = h.bounding_circle();
-                    ca.distance(cb) - ra - rb <= merge && h.gap_at_most(&merged, merge)
-                });
+                let remembered = self.hulls.iter().any(|h| within(h, &merged, merge));
                 if !remembered {
                     let confirmed = self.tentative[..previously]
                         .iter()
@@ -347,12 +342,7 @@ impl HullMemory {
             }
             let mut i = 0;
             while i < self.hulls.len() {
-                // Bounding circles first: the exact gap only for hulls that may be close.
-                let (ca, ra) = self.hulls[i].bounding_circle();
-                let (cb, rb) = merged.bounding_circle();
-                let near = ca.distance(cb) - ra - rb <= merge;
-                if near
-                    && self.hulls[i].gap_at_most(&merged, merge)
+                if within(&self.hulls[i], &merged, merge)
                     // Two pieces of a bent wall are near each other, but their hull would
                     // bridge the bend: they are kept apart. So is a remembered hull the ping
                     // sees into (it is cut back below).
@@ -420,6 +410,14 @@ impl HullMemory {
             self.sightings.remove(oldest);
         }
     }
+}
+
+/// Whether hulls `a` and `b` are at most `distance` apart: bounding circles first, the exact gap
+/// only for hulls that may be close.
+fn within(a: &Hull, b: &Hull, distance: f64) -> bool {
+    let (ca, ra) = a.bounding_circle();
+    let (cb, rb) = b.bounding_circle();
+    ca.distance(cb) - ra - rb <= distance && a.gap_at_most(b, distance)
 }
 
 /// The remembered hulls and, index for index, their sightings.
