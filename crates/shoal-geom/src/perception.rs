@@ -207,15 +207,110 @@ pub struct HullMemory {
     fresh: Vec<Hull>,
     pieces: Vec<Hull>,
     status: Vec<Status>,
-    /// Lone returns of recent pings not yet confirmed, and when each was seen.
+    /// Returns of recent small clusters not yet confirmed, and when each was seen.
     tentative: Vec<(DVec2, f64)>,
+    /// What the previous ping saw, for the fresh clusters of the next.
+    last_ping: LastPing,
 }
 
-/// A lone return (a cluster of one, near nothing remembered) stays tentative until a return of
-/// a later ping within the link distance confirms it, for at most this long, s: a sonar's false
-/// returns (clutter, a fish) seldom come back to the same place, a real obstacle does at the next
-/// ping.
+/// The beams of the previous ping: where it was made and how far each beam saw.
+#[derive(Debug, Clone, Default)]
+struct LastPing {
+    pose: crate::math::Pose,
+    opening: f64,
+    max_range: f64,
+    beam_ranges: Vec<f64>,
+}
+
+impl LastPing {
+    fn remember(&mut self, scan: &Scan) {
+        self.pose = scan.pose;
+        self.opening = scan.layout().map_or(0.0, |l| l.opening());
+        self.max_range = scan.max_range;
+        self.beam_ranges.clear();
+        self.beam_ranges.extend_from_slice(&scan.beam_ranges);
+    }
+
+    /// Whether this ping saw clear water more than `tolerance` beyond `point` (see
+    /// [`sees_past`]). A return there now is no obstacle that stood there half a second ago: it
+    /// is a false return (or a moving body).
+    fn saw_free(&self, point: DVec2, tolerance: f64) -> bool {
+        sees_past(
+            &self.pose,
+            self.opening,
+            self.max_range,
+            &self.beam_ranges,
+            point,
+            tolerance,
+        )
+    }
+}
+
+/// Whether a ping from `pose` over `opening` radians with these per-beam ranges saw clear water
+/// more than `tolerance` beyond `point`: both beams either side of its bearing reach that far.
+fn sees_past(
+    pose: &crate::math::Pose,
+    opening: f64,
+    max_range: f64,
+    beam_ranges: &[f64],
+    point: DVec2,
+    tolerance: f64,
+) -> bool {
+    let beams = beam_ranges.len();
+    let Some((beam, dist)) = beam_position(pose, opening, beams, max_range - tolerance, point)
+    else {
+        return false;
+    };
+    // Beam centres lie at half-integer positions: the two whose centres bracket the point.
+    let below = ((beam - 0.5).floor().max(0.0) as usize).min(beams - 1);
+    let above = ((beam - 0.5).ceil().max(0.0) as usize).min(beams - 1);
+    beam_ranges[below] > dist + tolerance && beam_ranges[above] > dist + tolerance
+}
+
+/// Where `point` lies in a fan of `beams` beams over `opening` radians from `pose`: its position
+/// counted in beam widths from the port edge, and its distance; `None` outside the fan or
+/// farther than `reach`.
+fn beam_position(
+    pose: &crate::math::Pose,
+    opening: f64,
+    beams: usize,
+    reach: f64,
+    point: DVec2,
+) -> Option<(f64, f64)> {
+    if beams == 0 || opening <= 0.0 {
+        return None;
+    }
+    let offset = point - pose.position;
+    let dist = offset.length();
+    if dist >= reach {
+        return None;
+    }
+    let bearing = crate::math::angle_diff(crate::math::heading_of(offset), pose.heading);
+    let from_port = 0.5 * opening - bearing;
+    if !(0.0..opening).contains(&from_port) {
+        return None;
+    }
+    Some((from_port * beams as f64 / opening, dist))
+}
+
+/// A small piece (one return, or two within the link distance, near nothing remembered) stays
+/// tentative until a return of a later ping within the link distance confirms it, for at most
+/// this long, s: a sonar's false returns (clutter, a fish) seldom come back to the same place, a
+/// real obstacle does at the next ping.
 pub const CONFIRM_WITHIN_S: f64 = 2.0;
+
+/// Whether a fresh piece is small enough to wait for confirmation: a single return, or a segment
+/// no longer than the link distance. With one false return in fifty beams, a 192-beam ping has
+/// false returns on two neighbouring beams about once in thirteen pings, and close ahead of the
+/// vehicle such a pair is linked; three in a row come once in 700 pings. (A straight wall's
+/// piece is a segment too, but a long one.)
+fn is_small(piece: &Hull, link: f64) -> bool {
+    match piece.vertices() {
+        [_] => true,
+        [a, b] => a.distance(*b) <= link,
+        _ => false,
+    }
+}
 
 /// The most tentative returns kept: past it, the oldest are dropped.
 pub const MAX_TENTATIVE: usize = 1024;
@@ -242,6 +337,7 @@ impl HullMemory {
             pieces: Vec::new(),
             status: Vec::new(),
             tentative: Vec::new(),
+            last_ping: LastPing::default(),
         })
     }
 
@@ -312,31 +408,51 @@ impl HullMemory {
         let status = &mut self.status;
         status.clear();
         status.resize(self.hulls.len(), Status::Remembered);
-        // Lone returns from pings older than the confirmation window are dropped.
-        self.tentative
-            .retain(|(_, seen_s)| now_s - seen_s <= CONFIRM_WITHIN_S);
+        // Tentative returns from pings older than the confirmation window are dropped, and so
+        // are those this ping sees clear water beyond.
+        let opening = scan.layout().map_or(0.0, |l| l.opening());
+        self.tentative.retain(|(point, seen_s)| {
+            now_s - seen_s <= CONFIRM_WITHIN_S
+                && !sees_past(
+                    &scan.pose,
+                    opening,
+                    scan.max_range,
+                    &scan.beam_ranges,
+                    *point,
+                    tolerance,
+                )
+        });
         let link = self.config.link_distance;
         let previously = self.tentative.len();
         for mut merged in fresh.drain(..) {
             let mut first_seen_s = now_s;
             let mut took_in = false;
-            // A lone return near nothing remembered is an obstacle only once it confirms a
-            // tentative return of an earlier ping; until then it waits to be confirmed itself.
-            if let [point] = merged.vertices() {
-                let point = *point;
-                let remembered = self.hulls.iter().any(|h| within(h, &merged, merge));
-                if !remembered {
-                    let confirmed = self.tentative[..previously]
-                        .iter()
-                        .filter(|(p, _)| p.distance(point) <= link)
-                        .map(|(_, seen_s)| *seen_s)
-                        .reduce(f64::min);
-                    match confirmed {
-                        Some(seen_s) => first_seen_s = seen_s,
-                        None => {
-                            self.tentative.push((point, now_s));
-                            continue;
-                        }
+            if merged
+                .vertices()
+                .iter()
+                .all(|v| self.last_ping.saw_free(*v, tolerance))
+            {
+                // Every return lies where the previous ping saw open water: no obstacle stood
+                // there half a second ago. False returns (or a moving body) confirm nothing and
+                // wait for nothing. (Close ahead of the vehicle every beam lands within the link
+                // distance of every other, so false returns there would otherwise confirm one
+                // another.)
+                continue;
+            }
+            // A small cluster near nothing remembered is an obstacle only once it confirms a
+            // tentative return of an earlier ping; until then its returns wait to be confirmed.
+            if is_small(&merged, link) && !self.hulls.iter().any(|h| within(h, &merged, merge)) {
+                let confirmed = self.tentative[..previously]
+                    .iter()
+                    .filter(|(p, _)| merged.vertices().iter().any(|v| p.distance(*v) <= link))
+                    .map(|(_, seen_s)| *seen_s)
+                    .reduce(f64::min);
+                match confirmed {
+                    Some(seen_s) => first_seen_s = seen_s,
+                    None => {
+                        let vertices = merged.vertices().iter();
+                        self.tentative.extend(vertices.map(|v| (*v, now_s)));
+                        continue;
                     }
                 }
             }
@@ -393,22 +509,22 @@ impl HullMemory {
             sightings: &mut self.sightings,
         };
         memory.cut_back(&self.status, &mut free, split, scratch, &mut self.pieces);
+        let here = scan.pose.position;
         while self.hulls.len() > Self::MAX_HULLS {
-            // The first of the least recently seen.
-            let (oldest, _) =
-                self.sightings
+            // The first of the farthest: the next decisions need the near obstacles, and a wall
+            // beside the vehicle, out of the fan, is not seen again however near it is.
+            let (farthest, _) =
+                self.hulls
                     .iter()
                     .enumerate()
-                    .fold((0, f64::INFINITY), |best, (i, s)| {
-                        if s.last_seen_s < best.1 {
-                            (i, s.last_seen_s)
-                        } else {
-                            best
-                        }
+                    .fold((0, f64::NEG_INFINITY), |best, (i, h)| {
+                        let d = h.distance_to_point(here);
+                        if d > best.1 { (i, d) } else { best }
                     });
-            self.hulls.remove(oldest);
-            self.sightings.remove(oldest);
+            self.hulls.remove(farthest);
+            self.sightings.remove(farthest);
         }
+        self.last_ping.remember(scan);
     }
 }
 
@@ -484,19 +600,17 @@ fn seen_through(scan: &Scan, hull: &Hull, tolerance: f64) -> bool {
     if beams < 3 {
         return false;
     }
-    let beam_width = layout.opening() / beams as f64;
     hull.vertices().iter().any(|v| {
-        let offset = *v - scan.pose.position;
-        let dist = offset.length();
-        if dist >= scan.max_range - tolerance {
+        let Some((beam, dist)) = beam_position(
+            &scan.pose,
+            layout.opening(),
+            beams,
+            scan.max_range - tolerance,
+            *v,
+        ) else {
             return false;
-        }
-        let bearing = crate::math::angle_diff(crate::math::heading_of(offset), scan.pose.heading);
-        let from_port = 0.5 * layout.opening() - bearing;
-        if !(0.0..layout.opening()).contains(&from_port) {
-            return false;
-        }
-        let k = ((from_port / beam_width) as usize).min(beams - 1);
+        };
+        let k = (beam as usize).min(beams - 1);
         if k == 0 || k == beams - 1 {
             return false;
         }

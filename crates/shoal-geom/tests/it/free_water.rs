@@ -151,7 +151,7 @@ proptest! {
     /// Several pings through the memory, from poses along and around the chain: after each, no
     /// free segment of that ping runs through a remembered hull deeper than the tolerance, and
     /// each of its returns lies within the merge simplification of a remembered hull, but for a
-    /// lone return (a cluster of one) that waits for a later ping to confirm it.
+    /// small piece (one return, or two within the link distance) that waits for a later ping to confirm it.
     #[test]
     fn memory_keeps_out_of_the_latest_free_water(
         chain in chain(),
@@ -169,13 +169,18 @@ proptest! {
             t += 0.5;
             let worst = worst_free_run(&scan, memory.hulls());
             prop_assert!(worst <= 1e-6, "a free segment runs {worst} m too far through a remembered hull at t = {t}");
-            let lone: Vec<DVec2> = cluster_hulls(&scan, &PerceptionConfig::default())
-                .iter()
-                .filter_map(|h| match h.vertices() { [p] => Some(*p), _ => None })
+            // Small pieces wait for a later ping to confirm them.
+            let small: Vec<Hull> = cluster_hulls(&scan, &PerceptionConfig::default())
+                .into_iter()
+                .filter(|h| match h.vertices() {
+                    [_] => true,
+                    [a, b] => a.distance(*b) <= PerceptionConfig::default().link_distance,
+                    _ => false,
+                })
                 .collect();
             for hit in &scan.hits {
                 let d = memory.hulls().iter().map(|h| h.distance_to_point(hit.point_in_world)).fold(f64::INFINITY, f64::min);
-                let waits = lone.contains(&hit.point_in_world);
+                let waits = small.iter().any(|h| h.distance_to_point(hit.point_in_world) < 1e-9);
                 prop_assert!(d <= Hull::SIMPLIFY_TOLERANCE + 1e-6 || waits, "return {:?} is {d} m from every remembered hull", hit.point_in_world);
             }
             prop_assert!(memory.hulls().len() <= HullMemory::MAX_HULLS);
@@ -342,4 +347,55 @@ fn a_lone_return_seen_again_is_remembered() {
     assert!(memory.hulls().is_empty());
     memory.update(0.5, &sonar.scan(&world, &[], &pose, &mut rng));
     assert_eq!(memory.hulls().len(), 1);
+}
+
+/// A vehicle creeping up a 23 m channel through clutter (one beam in fifty): false returns close
+/// ahead of it, where every beam lands within a few metres of every other, used to confirm one
+/// another, and the memory filled with them until the walls beside the vehicle were forgotten.
+/// Water the previous ping saw free holds no obstacle a lone return can claim: no false obstacle
+/// comes near the vehicle, and the walls stay remembered.
+#[test]
+fn clutter_close_ahead_does_not_confirm_itself_or_crowd_out_the_walls() {
+    let world = World::new(vec![
+        Obstacle::rect(DVec2::new(100.0, 21.5), DVec2::new(150.0, 10.0), 0.0).unwrap(),
+        Obstacle::rect(DVec2::new(100.0, -21.5), DVec2::new(150.0, 10.0), 0.0).unwrap(),
+    ]);
+    let mut config = SonarConfig::default();
+    config.noise.clutter_probability = 0.02;
+    let sonar = Sonar::new(config).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    let (mut nearest_false, mut worst_wall) = (f64::INFINITY, 0.0f64);
+    for k in 0..600 {
+        // 0.1 m per ping, weaving by 30 degrees so the walls leave and enter the fan.
+        let heading = 0.5 * (0.02 * k as f64).sin();
+        let pose = Pose::new(DVec2::new(0.1 * k as f64, 0.0), heading);
+        let scan = sonar.scan(&world, &[], &pose, &mut rng);
+        memory.update(0.5 * k as f64, &scan);
+        if k < 60 {
+            continue;
+        }
+        let p = pose.position;
+        for h in memory.hulls() {
+            // A hull with a vertex 2 m or more off the walls holds a false return.
+            if h.vertices().iter().any(|v| v.y.abs() < 9.5) {
+                nearest_false = nearest_false.min(h.distance_to_point(p));
+            }
+        }
+        let perceived = memory
+            .hulls()
+            .iter()
+            .map(|h| h.distance_to_point(p))
+            .fold(f64::INFINITY, f64::min);
+        // The walls are 11.5 m away: the memory must see one within 1 m of that.
+        worst_wall = worst_wall.max(perceived.min(20.0) - 11.5);
+    }
+    assert!(
+        nearest_false > 5.0,
+        "a false obstacle was remembered {nearest_false:.1} m from the vehicle"
+    );
+    assert!(
+        worst_wall < 1.0,
+        "the nearest wall was perceived {worst_wall:.1} m farther than it is"
+    );
 }

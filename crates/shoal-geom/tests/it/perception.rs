@@ -82,14 +82,17 @@ fn a_body_that_moved_away_is_forgotten_when_seen_through() {
     let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let other = VehicleHull::at(&Pose::new(DVec2::new(15.0, 0.0), 1.57), 1.6, 0.2);
-    memory.update(
-        0.0,
-        &s.scan(&World::default(), &[other], &Pose::default(), &mut rng),
-    );
+    // A body this small is remembered once a second ping confirms it.
+    for t in [0.0, 0.5] {
+        memory.update(
+            t,
+            &s.scan(&World::default(), &[other], &Pose::default(), &mut rng),
+        );
+    }
     assert_eq!(memory.hulls().len(), 1);
     // It left: the sonar now looks through where it was.
     memory.update(
-        0.5,
+        1.0,
         &s.scan(&World::default(), &[], &Pose::default(), &mut rng),
     );
     assert!(memory.hulls().is_empty());
