@@ -537,9 +537,13 @@ impl Pilot for LeaderPilot {
 
         if !self.arrived {
             if Arc::ptr_eq(&self.current, &self.original) {
+                // A gap too narrow even for the column (two posts of a fence, or the pieces of
+                // a wall seen through a noisy sonar) calls for a way round, not for the column.
                 if self
                     .narrowest_gap(observation, command.heading)
-                    .is_some_and(|gap| gap < self.min_compressible_width)
+                    .is_some_and(|gap| {
+                        gap >= self.narrowest_passage() && gap < self.min_compressible_width
+                    })
                 {
                     self.switch_to(self.narrow.clone(), now);
                 }

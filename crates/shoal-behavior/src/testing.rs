@@ -8,7 +8,8 @@ use rand_chacha::ChaCha8Rng;
 
 use shoal_formation::Formation;
 use shoal_geom::{
-    DVec2, HullMemory, Obstacle, PerceptionConfig, Pose, Scan, Sonar, SonarConfig, World,
+    DVec2, HullMemory, Obstacle, PerceptionConfig, Pose, Scan, Sonar, SonarConfig, SonarNoise,
+    World,
 };
 
 use crate::message::{LeaderBroadcast, Message, MessageBody, VehicleId};
@@ -26,23 +27,38 @@ pub struct ScriptedScan {
 impl ScriptedScan {
     /// An ideal 130 deg sonar of `range` metres with `sectors` sectors over these obstacles.
     pub fn new(obstacles: Vec<Obstacle>, range: f64, sectors: usize) -> Self {
-        let config = SonarConfig {
-            max_range: range,
-            sectors,
-            ..SonarConfig::default()
-        };
-        Self {
-            sonar: Sonar::new(config)
-                .unwrap_or_else(|_| Sonar::new(SonarConfig::default()).expect("default sonar")),
-            world: World::new(obstacles),
-            memory: HullMemory::new(PerceptionConfig::default()).expect("default perception"),
-            rng: ChaCha8Rng::seed_from_u64(0),
-        }
+        Self::noisy(obstacles, range, sectors, SonarNoise::default(), 0)
     }
 
     /// Open water.
     pub fn open_water(range: f64, sectors: usize) -> Self {
         Self::new(Vec::new(), range, sectors)
+    }
+
+    /// The same sonar with these imperfections, drawn from `seed` (a noise outside its valid
+    /// range leaves the sonar ideal).
+    pub fn noisy(
+        obstacles: Vec<Obstacle>,
+        range: f64,
+        sectors: usize,
+        noise: SonarNoise,
+        seed: u64,
+    ) -> Self {
+        let config = SonarConfig {
+            max_range: range,
+            sectors,
+            ..SonarConfig::default()
+        };
+        let ideal = || {
+            Sonar::new(config)
+                .unwrap_or_else(|_| Sonar::new(SonarConfig::default()).expect("default sonar"))
+        };
+        Self {
+            sonar: Sonar::new(SonarConfig { noise, ..config }).unwrap_or_else(|_| ideal()),
+            world: World::new(obstacles),
+            memory: HullMemory::new(PerceptionConfig::default()).expect("default perception"),
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        }
     }
 
     /// A ping from `pose` at time `t` (other vehicles as capsules at `others`), and the hulls.

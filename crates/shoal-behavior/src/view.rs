@@ -89,15 +89,19 @@ impl ObstacleView {
                 j.and_then(|j| hits.get(j))
                     .is_some_and(|h| h.point_in_world.distance_squared(p) <= support2)
             };
-            let supported = neighbour(i.checked_sub(1))
-                || neighbour(Some(i + 1))
-                || hulls
+            let by_neighbour = neighbour(i.checked_sub(1)) || neighbour(Some(i + 1));
+            // The hulls are asked only while they can still change something.
+            let by_hull = (!by_neighbour || !self.sees_obstacle)
+                && hulls
                     .iter()
                     .any(|h| h.distance_to_point(p) <= RETURN_SUPPORT_M);
-            if supported {
+            if by_neighbour || by_hull {
                 self.points.push(p);
-                self.sees_obstacle = true;
             }
+            // An obstacle is in the fan when a return lies on something the perception holds:
+            // two false returns can support each other (close ahead of the vehicle they always
+            // lie within the support distance), but the hull memory does not take them in.
+            self.sees_obstacle |= by_hull;
         }
         for (id, hull) in hulls.iter().enumerate() {
             let vertices = hull.vertices();
@@ -131,7 +135,9 @@ impl ObstacleView {
     }
 
     /// Whether the sonar currently sees an obstacle (not a vehicle) in its fan: the paper's
-    /// "obstacles exist within the forward-looking sonar's field of view".
+    /// "obstacles exist within the forward-looking sonar's field of view". Seen means a return
+    /// within `RETURN_SUPPORT_M` of a perceived hull, so false returns the perception has not
+    /// confirmed do not count.
     pub fn sees_obstacle(&self) -> bool {
         self.sees_obstacle
     }

@@ -4,7 +4,7 @@
 use shoal_behavior::formation::{Formation, FormationKind};
 use shoal_behavior::testing::{ScriptedScan, p};
 use shoal_behavior::{BehaviorKind, LeaderBroadcast, MessageBody, Pilot, PilotStatus};
-use shoal_geom::{DVec2, Obstacle, Pose, heading_of};
+use shoal_geom::{DVec2, Obstacle, Pose, SonarNoise, heading_of};
 
 use crate::{
     DT, SECTORS, SONAR_RANGE, Tick, assert_sane, leader_to, params, ray_hits_disc, step, tick,
@@ -438,4 +438,63 @@ fn open_water_with_a_short_sonar_is_move_to_goal() {
     assert!(!t.scan.sees_anything());
     assert_eq!(t.decision.behavior, BehaviorKind::MoveToGoal, "rule a)");
     assert_eq!(t.decision.command.heading, heading_of(goal));
+}
+
+/// A fence across the route: posts 6 m wide with 4 m between them, first seen 58 m ahead,
+/// beyond the avoidance range. The heading to the goal passes between two posts, through a gap
+/// no formation can take: that calls for a way round, not for the column. (A wall seen through a noisy sonar breaks into such pieces, and the
+/// leader used to switch to inline on the first ping of it.)
+#[test]
+fn a_gap_too_narrow_for_any_formation_does_not_call_for_the_column() {
+    let posts = (-6..=6)
+        .map(|k| Obstacle::rect(p(59.0, 5.0 + 10.0 * k as f64), p(1.0, 3.0), 0.0).expect("rect"))
+        .collect();
+    let mut pilot = leader_to(p(400.0, 0.0));
+    let mut sonar = ScriptedScan::new(posts, SONAR_RANGE, SECTORS);
+    let mut pose = Pose::new(p(0.0, 0.0), 0.0);
+    for k in 0..20 {
+        let out = tick(&mut pilot, &mut sonar, k as f64 * DT, pose, 1.5, &[], &[]);
+        assert_eq!(
+            out.decision.formation,
+            Some(FormationKind::Triangle),
+            "at t = {}",
+            k as f64 * DT
+        );
+        pose = step(&pose, &out.decision.command, DT);
+    }
+}
+
+/// Through the 25 m gap with a sonar that reports a false return in one beam of fifty: the
+/// false returns in open water beyond are no obstacle in the fan, and the leader goes back to
+/// the triangle once the walls are 40 s behind it (it used to stay in the column to the end).
+#[test]
+fn false_returns_in_open_water_do_not_hold_the_column() {
+    let noise = SonarNoise {
+        clutter_probability: 0.02,
+        ..SonarNoise::default()
+    };
+    let mut pilot = leader_to(p(600.0, 0.0));
+    let mut sonar = ScriptedScan::noisy(gap_world(25.0), SONAR_RANGE, SECTORS, noise, 5);
+    let mut pose = Pose::new(p(0.0, 0.0), 0.0);
+    let mut speed = 1.5;
+    let mut switched = false;
+    let mut back_at = None;
+    for k in 0..=300 {
+        let t = k as f64 * DT;
+        let out = tick(&mut pilot, &mut sonar, t, pose, speed, &[], &[]);
+        match out.decision.formation {
+            Some(FormationKind::Inline) => switched = true,
+            Some(FormationKind::Triangle) if switched && back_at.is_none() => back_at = Some(t),
+            _ => {}
+        }
+        pose = step(&pose, &out.decision.command, DT);
+        speed = out.decision.command.speed;
+    }
+    assert!(switched, "the 25 m gap calls for the column");
+    // The walls end at x = 55 and leave the 60 m fan about 30 s later: back by t = 120 s.
+    let back_at = back_at.expect("back in the triangle");
+    assert!(
+        back_at <= 120.0,
+        "back in the triangle only at t = {back_at}"
+    );
 }
