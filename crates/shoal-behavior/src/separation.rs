@@ -298,10 +298,22 @@ pub fn stop_short(
         heading: command.heading,
     };
     if prediction.violation(stop) < going {
-        stop
-    } else {
-        command
+        return stop;
     }
+    // Inside d_min of a neighbour already: the integrated depth may favour a quick pass that
+    // runs through the other hull (two vehicles at rest a few metres apart, one pointed at the
+    // other, both about to turn away). Never close on it further than stopping would.
+    let present = neighbours
+        .iter()
+        .map(|n| n.position.distance(pose.position))
+        .fold(f64::INFINITY, f64::min);
+    if present < d_min {
+        let going_closest = prediction.closest(command);
+        if going_closest < present && going_closest < prediction.closest(stop) {
+            return stop;
+        }
+    }
+    command
 }
 
 /// Whether the vehicle at `pose` moving at `speed` keeps `limits.clearance` from every
@@ -612,6 +624,24 @@ impl<'a> Prediction<'a> {
         total
     }
 
+    /// The nearest the vehicle under `command` comes to any neighbour over the horizon, m (the
+    /// present moment left out, as in [`Prediction::violation`]).
+    fn closest(&mut self, command: Command) -> f64 {
+        if self.neighbours.is_empty() {
+            return f64::INFINITY;
+        }
+        self.predict(command);
+        let dt = PREDICTION_STEP_S;
+        let mut nearest = f64::INFINITY;
+        for n in self.neighbours {
+            for (k, &position) in self.track.iter().enumerate() {
+                let other = n.position + n.velocity * ((k + 1) as f64 * dt);
+                nearest = nearest.min(position.distance_squared(other));
+            }
+        }
+        nearest.sqrt()
+    }
+
     /// How deep, summed over the predicted steps, the vehicle under `command` gets inside
     /// `clearance` of the `obstacles` points, m s; 0 when it keeps the clearance throughout.
     fn intrusion(&mut self, command: Command, obstacles: &[DVec2], clearance: f64) -> f64 {
@@ -691,6 +721,44 @@ mod tests {
         speed: 1.5,
         heading: 0.0,
     };
+
+    /// Two vehicles at rest a few metres apart, one pointed at the other (two followers avoiding
+    /// in a random field of clutter collided so): full thrust with the rudder hard over runs
+    /// into the other before the turn tells, yet its depth inside d_min, integrated, is less
+    /// than waiting's, the pass being quick. A neighbour already inside d_min is never closed on further than
+    /// stopping would.
+    #[test]
+    fn a_vehicle_inside_d_min_is_not_closed_on() {
+        let limits = crate::BehaviorParams::default().separation_limits(1.0);
+        // At rest, the other 2.5 m ahead, 20 degrees to starboard.
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let bearing = (-20f64).to_radians();
+        let ahead = [still(2.5 * bearing.cos(), 2.5 * bearing.sin())];
+        let full_turn = Command {
+            speed: 2.5,
+            heading: -std::f64::consts::FRAC_PI_2,
+        };
+        let stop = Command {
+            speed: 0.0,
+            ..full_turn
+        };
+        let command = stop_short(&pose, 0.0, full_turn, &ahead, &limits, 10.0, 10.0);
+        let closest = |c: Command| {
+            let mut p = Prediction::new(&pose, 0.0, &ahead, &limits);
+            p.predict(c);
+            p.track
+                .iter()
+                .map(|q| q.distance(ahead[0].position))
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert!(closest(full_turn) < 1.0, "the full turn runs into it");
+        assert!(
+            closest(command) >= closest(stop) - 1e-9,
+            "{command:?} closes to {:.2} m, stopping to {:.2} m",
+            closest(command),
+            closest(stop)
+        );
+    }
 
     /// A vehicle without brakes coasts on: the prediction of a cut thrust from 1 m/s must not
     /// stop it sooner than the REMUS 100 stops (8.5 m to 0.1 m/s, docs/vehicle.md).

@@ -257,7 +257,8 @@ fn compare_writes_tables_with_every_algorithm() {
 fn baseline_parameters_come_from_the_scenario_and_are_validated() {
     let dir = scratch("baselines");
     std::fs::create_dir_all(&dir).unwrap();
-    let text = std::fs::read_to_string(scenario("single-discrete")).unwrap();
+    // A scene both baselines cross with these parameters (RRT is stuck in single-discrete).
+    let text = std::fs::read_to_string(scenario("single-mixed")).unwrap();
     let with = |table: &str| {
         text.replacen(
             "    world: (",
