@@ -10,6 +10,7 @@
 use shoal_geom::{DVec2, Pose, heading_vector, wrap_angle};
 
 use crate::Command;
+use crate::view::VEHICLE_MASK_RADIUS;
 
 /// Another vehicle as a pilot knows it: where it is now and how it moves.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -271,7 +272,8 @@ pub fn predicted_violation(
 
 /// The last word on separation: `command`, or a stop when `command` would take the vehicle
 /// inside d_min (`limits.spacing` is not used: `d_min` is) of a neighbour within `horizon_s`
-/// and stopping would take it less deep. [`keep_apart`] keeps way on near obstacles so the
+/// and stopping would take it less deep, or would bring it within [`VEHICLE_MASK_RADIUS`] of
+/// one (where contact is possible) nearer than stopping would. [`keep_apart`] keeps way on near obstacles so the
 /// vehicle can still turn; where it cannot (a column in a channel behind a leader that has
 /// stopped), running into the vehicle ahead is worse than stopping.
 pub fn stop_short(
@@ -300,18 +302,13 @@ pub fn stop_short(
     if prediction.violation(stop) < going {
         return stop;
     }
-    // Inside d_min of a neighbour already: the integrated depth may favour a quick pass that
-    // runs through the other hull (two vehicles at rest a few metres apart, one pointed at the
-    // other, both about to turn away). Never close on it further than stopping would.
-    let present = neighbours
-        .iter()
-        .map(|n| n.position.distance(pose.position))
-        .fold(f64::INFINITY, f64::min);
-    if present < d_min {
-        let going_closest = prediction.closest(command);
-        if going_closest < present && going_closest < prediction.closest(stop) {
-            return stop;
-        }
+    // The integrated depth may favour a quick pass that runs through the other hull (two
+    // vehicles at rest a few metres apart, one pointed at the other, both about to turn away).
+    // Within the reach of a dead-reckoned position's error of another vehicle, contact is
+    // possible: never come that close where stopping keeps farther.
+    let going_closest = prediction.closest(command);
+    if going_closest < VEHICLE_MASK_RADIUS && going_closest < prediction.closest(stop) {
+        return stop;
     }
     command
 }
