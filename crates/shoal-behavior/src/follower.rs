@@ -454,10 +454,9 @@ impl Pilot for FollowerPilot {
         if broadcast.arrived && self.arrived_leader.is_none() {
             self.arrived_leader = Some(broadcast.track_pose());
         }
-        let leader = match self.arrived_leader {
-            Some(pose) => pose,
-            None => extrapolate(&broadcast.track_pose(), leader_speed, now - sent_at),
-        };
+        // Where the leader is now: the vehicle to keep apart from (and to mask from the sonar).
+        let leader_now = extrapolate(&broadcast.track_pose(), leader_speed, now - sent_at);
+        let leader = self.arrived_leader.unwrap_or(leader_now);
         // A column is taken in the order the followers are in along the leader's heading when
         // it is commanded, so nobody has to overtake anybody in narrow water.
         if self.rank_pending {
@@ -482,7 +481,7 @@ impl Pilot for FollowerPilot {
         // a follower that has it on the port side stands on, watching the near term (see
         // docs/algorithm.md, "Keeping apart").
         self.neighbours
-            .push(Neighbour::moving(&leader, leader_speed));
+            .push(Neighbour::moving(&leader_now, leader_speed));
         self.roster
             .neighbours(now, self.setup.id, &mut self.neighbours);
         self.others.clear();

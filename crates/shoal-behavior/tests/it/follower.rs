@@ -771,3 +771,46 @@ fn boxed_in_follower_reports_no_admissible_heading() {
     );
     assert!(angle_diff(d.command.heading, pose.heading).abs() <= 65f64.to_radians());
 }
+
+/// A leader that has arrived coasts on (no brakes): its slots stay where it arrived, but the
+/// vehicle is where it now is. Known at its arrival pose, a leader 6 m on was no known vehicle:
+/// its sonar return entered the follower's obstacle picture and the follower, just astern,
+/// held at rest "avoiding" it to the end of the run (five vehicles parking at a goal).
+#[test]
+fn an_arrived_leader_that_coasts_on_is_known_where_it_is() {
+    let leader = ScriptedLeader::new(Pose::new(p(100.0, 0.0), 0.0), 0.0, close_astern());
+    let arrived = |t: f64, x: f64| {
+        let mut m = leader.broadcast(t);
+        if let MessageBody::Leader(b) = &mut m.body {
+            b.pose = Pose::new(p(x, 0.0), 0.0);
+            b.arrived = true;
+        }
+        m
+    };
+    let mut pilot = follower();
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    let pose = Pose::new(p(60.0, 0.0), 0.0);
+    tick(
+        &mut pilot,
+        &mut sonar,
+        0.0,
+        pose,
+        0.0,
+        &[],
+        &[arrived(0.0, 100.0)],
+    );
+    tick(
+        &mut pilot,
+        &mut sonar,
+        10.0,
+        pose,
+        0.0,
+        &[],
+        &[arrived(10.0, 106.0)],
+    );
+    let known = pilot.known_vehicles()[0];
+    assert!(
+        known.distance(p(106.0, 0.0)) < 0.5,
+        "the leader is known at {known:?}"
+    );
+}
