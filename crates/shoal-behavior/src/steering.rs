@@ -389,3 +389,59 @@ fn trapped(
         };
     Steer::Trapped { heading, speed }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{ScriptedScan, p};
+    use shoal_geom::Obstacle;
+
+    /// A vehicle heading east at 1 m/s toward a long wall 14 m ahead, turned `tilt` radians
+    /// (positive: its port end farther off): whichever way it turns, it is trapped.
+    fn trapped_before_wall(tilt: f64, trapped_turn: Option<f64>) -> f64 {
+        let params = BehaviorParams::default();
+        let walls = vec![Obstacle::rect(p(15.0, 0.0), p(1.0, 60.0), tilt).expect("rect")];
+        let mut sonar = ScriptedScan::new(walls, 60.0, 64);
+        let pose = Pose::new(p(0.0, 0.0), 0.0);
+        let (scan, hulls) = sonar.ping(0.0, &pose, &[]);
+        let mut view = ObstacleView::default();
+        view.update(&scan, &hulls, &[], 100.0);
+        let request = SteerRequest {
+            pose,
+            speed: 1.0,
+            command_speed: 1.0,
+            goal_heading: 0.0,
+            safety: params.obstacle_safety,
+            tight_safety: params.obstacle_safety,
+            max_range: 60.0,
+            side: None,
+            trapped_turn,
+        };
+        match trapped(&[], &view, &request, &params) {
+            Steer::Trapped { heading, .. } => side_of(heading, pose.heading),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// A trapped vehicle keeps turning the way it began (it used to swing its rudder from one
+    /// side to the other at every decision and ran straight on into the wall): square to a
+    /// wall, and with a little more room the other way, it turns the way it has been turning;
+    /// only a clearly roomier side ([`TRAPPED_TURN_COMMIT_M`]) makes it change.
+    #[test]
+    fn a_trapped_vehicle_keeps_to_its_turn_unless_the_other_way_is_clearly_roomier() {
+        let tilted = |deg: f64, turn| trapped_before_wall(deg.to_radians(), turn);
+        for turn in [1.0, -1.0] {
+            assert_eq!(
+                tilted(0.0, Some(turn)),
+                turn,
+                "square to the wall, kept {turn}"
+            );
+        }
+        // Tilted 10 degrees, the turn to starboard keeps about 0.5 m farther from the wall: a
+        // fresh choice, but not reason enough to give up a turn to port.
+        assert_eq!(tilted(10.0, None), -1.0);
+        assert_eq!(tilted(10.0, Some(1.0)), 1.0);
+        // Tilted 40 degrees, it is clearly roomier: the turn to port is given up.
+        assert_eq!(tilted(40.0, Some(1.0)), -1.0);
+    }
+}
