@@ -316,7 +316,7 @@ fn is_small(piece: &Hull, link: f64) -> bool {
 pub const MAX_TENTATIVE: usize = 1024;
 
 impl HullMemory {
-    /// The most hulls remembered: past it, the least recently seen are forgotten first. Far above
+    /// The most hulls remembered: past it, the farthest from the vehicle are forgotten first. Far above
     /// what the bundled scenarios hold (a few tens at most), it bounds what every pilot query costs.
     pub const MAX_HULLS: usize = 64;
 
@@ -355,13 +355,16 @@ impl HullMemory {
     /// 1. hulls not seen for longer than the memory time are forgotten;
     /// 2. a remembered hull the sonar now sees through (a vertex in the fan with the beams toward
     ///    it reaching well beyond it) is forgotten: it was a moving body or a false return;
-    /// 3. each fresh piece is merged into the remembered hulls within the merge distance whose
-    ///    merged hull the ping's free segments do not run through (farther than
+    /// 3. a fresh piece all of whose returns lie where the previous ping saw clear water beyond
+    ///    them is dropped (a false return); a small one near nothing remembered waits for a later
+    ///    ping to confirm it (see [`CONFIRM_WITHIN_S`]);
+    /// 4. each other fresh piece is merged into the remembered hulls within the merge distance
+    ///    whose merged hull the ping's free segments do not run through (farther than
     ///    [`free_water_allowance`]; the others are kept apart), or remembered as a new obstacle;
-    /// 4. a remembered hull no fresh piece merged into that the ping's free segments run through
+    /// 5. a remembered hull no fresh piece merged into that the ping's free segments run through
     ///    is cut back into pieces of its vertices that they do not, as a cluster is split: it
     ///    had bridged water no earlier ping showed free;
-    /// 5. past [`HullMemory::MAX_HULLS`], the least recently seen are forgotten.
+    /// 6. past [`HullMemory::MAX_HULLS`], the farthest from the vehicle are forgotten.
     ///
     /// So after an update no remembered hull covers water the ping saw free.
     pub fn update(&mut self, now_s: f64, scan: &Scan) {
