@@ -316,8 +316,9 @@ fn is_small(piece: &Hull, link: f64) -> bool {
 pub const MAX_TENTATIVE: usize = 1024;
 
 impl HullMemory {
-    /// The most hulls remembered: past it, the farthest from the vehicle are forgotten first. Far above
-    /// what the bundled scenarios hold (a few tens at most), it bounds what every pilot query costs.
+    /// The most hulls remembered: past it, the farthest from the vehicle are forgotten first.
+    /// Far above what the bundled scenarios hold (a few tens at most), it bounds what every
+    /// pilot query costs.
     pub const MAX_HULLS: usize = 64;
 
     /// The most vertices a merged hull keeps: past it, the vertices whose removal cuts least off
