@@ -76,14 +76,11 @@ fn narrow_waterway_in_a_cross_current_is_passed_as_in_still_water() {
     }
 }
 
-/// Known failure, left to the behaviours: after the leader arrives it stops (speed 0, "hold")
-/// and drifts with the current at about 0.27 m/s, and its slots with it; the followers, at
-/// their 0.5 m/s floor over ground and slow to turn (downstream their speed through the water,
-/// and so their rudder's authority, is smallest), take 250-800 s to come within the 5 m
-/// arrival radius of a moving slot, past the scenario's 1200 s. The transit itself is clean
-/// (the test above). Run with `--ignored`.
+/// After the transit the group comes to rest in formation at the goal. The leader, once
+/// arrived, stops and drifts with the current; the slots stay where it arrived (a follower
+/// chasing slots that drift with the leader at 0.27 m/s, at its own 0.5 m/s floor over ground,
+/// took 250-800 s to come within the arrival radius).
 #[test]
-#[ignore = "known failure: the followers do not re-form on a drifting leader in time"]
 fn narrow_waterway_in_a_cross_current_ends_in_formation_at_the_goal() {
     for direction in ACROSS_DEG {
         let (_, m) = across(direction);

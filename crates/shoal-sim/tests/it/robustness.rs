@@ -47,9 +47,6 @@ fn leader_x(recording: &Recording) -> impl Iterator<Item = f64> + '_ {
 }
 
 #[test]
-#[ignore = "fails: the last follower, still forming the column when the leader's wait ends, \
-            reaches the mouth across the channel's axis and turns off along the coast (open, \
-            see docs/algorithm.md, Known failures)"]
 fn a_straight_channel_of_the_narrowest_passable_width_is_passed_in_column() {
     // With the default inline safety (10 m) and tight margin (0.2 m) the narrowest passage is
     // 20.4 m: a 21 m channel passes.
