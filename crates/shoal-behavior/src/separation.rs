@@ -273,9 +273,9 @@ pub fn predicted_violation(
 /// The last word on separation: `command`, or a stop when `command` would take the vehicle
 /// inside d_min (`limits.spacing` is not used: `d_min` is) of a neighbour within `horizon_s`
 /// and stopping would take it less deep, or would bring it within [`VEHICLE_MASK_RADIUS`] of
-/// one (where contact is possible) nearer than stopping would. [`keep_apart`] keeps way on near obstacles so the
-/// vehicle can still turn; where it cannot (a column in a channel behind a leader that has
-/// stopped), running into the vehicle ahead is worse than stopping.
+/// one (where contact is possible) nearer than stopping would. [`keep_apart`] keeps way on
+/// near obstacles so the vehicle can still turn; where it cannot (a column in a channel behind
+/// a leader that has stopped), running into the vehicle ahead is worse than stopping.
 pub fn stop_short(
     pose: &Pose,
     speed: f64,
@@ -722,10 +722,10 @@ mod tests {
     /// Two vehicles at rest a few metres apart, one pointed at the other (two followers avoiding
     /// in a random field of clutter collided so): full thrust with the rudder hard over runs
     /// into the other before the turn tells, yet its depth inside d_min, integrated, is less
-    /// than waiting's, the pass being quick. A neighbour already inside d_min is never closed on further than
-    /// stopping would.
+    /// than waiting's, the pass being quick. Within `VEHICLE_MASK_RADIUS` of a neighbour, a
+    /// command never comes nearer than stopping would.
     #[test]
-    fn a_vehicle_inside_d_min_is_not_closed_on() {
+    fn a_vehicle_close_ahead_is_not_run_into_for_a_quicker_pass() {
         let limits = crate::BehaviorParams::default().separation_limits(1.0);
         // At rest, the other 2.5 m ahead, 20 degrees to starboard.
         let pose = Pose::new(DVec2::ZERO, 0.0);

@@ -397,7 +397,8 @@ mod tests {
     use shoal_geom::Obstacle;
 
     /// A vehicle heading east at 1 m/s toward a long wall 14 m ahead, turned `tilt` radians
-    /// (positive: its port end farther off): whichever way it turns, it is trapped.
+    /// counter-clockwise (positive: its starboard end farther off): whichever way it turns, it
+    /// is trapped.
     fn trapped_before_wall(tilt: f64, trapped_turn: Option<f64>) -> f64 {
         let params = BehaviorParams::default();
         let walls = vec![Obstacle::rect(p(15.0, 0.0), p(1.0, 60.0), tilt).expect("rect")];

@@ -35,8 +35,8 @@ impl ScriptedScan {
         Self::new(Vec::new(), range, sectors)
     }
 
-    /// The same sonar with these imperfections, drawn from `seed` (a noise outside its valid
-    /// range leaves the sonar ideal).
+    /// The same sonar with these imperfections, drawn from `seed`. Panics on a noise outside
+    /// its valid range: a test that asked for noise must not run with an ideal sonar.
     pub fn noisy(
         obstacles: Vec<Obstacle>,
         range: f64,
@@ -49,12 +49,14 @@ impl ScriptedScan {
             sectors,
             ..SonarConfig::default()
         };
-        let ideal = || {
-            Sonar::new(config)
-                .unwrap_or_else(|_| Sonar::new(SonarConfig::default()).expect("default sonar"))
+        // A range or sector count the sonar refuses falls back to the default sonar's.
+        let base = if Sonar::new(config).is_ok() {
+            config
+        } else {
+            SonarConfig::default()
         };
         Self {
-            sonar: Sonar::new(SonarConfig { noise, ..config }).unwrap_or_else(|_| ideal()),
+            sonar: Sonar::new(SonarConfig { noise, ..base }).expect("a valid sonar noise"),
             world: World::new(obstacles),
             memory: HullMemory::new(PerceptionConfig::default()).expect("default perception"),
             rng: ChaCha8Rng::seed_from_u64(seed),

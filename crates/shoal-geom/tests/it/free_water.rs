@@ -399,3 +399,55 @@ fn clutter_close_ahead_does_not_confirm_itself_or_crowd_out_the_walls() {
         "the nearest wall was perceived {worst_wall:.1} m farther than it is"
     );
 }
+
+/// Past `MAX_HULLS` the farthest hulls are forgotten, not the least recently seen: a wall 12 m
+/// abeam, seen once before the vehicle turned to look over a field of 168 posts, moving to and
+/// fro along the wall, is what the next decisions need, and a wall out of the fan is not seen again
+/// however near it is.
+#[test]
+fn a_full_memory_forgets_the_farthest_hulls_first() {
+    let mut obstacles =
+        vec![Obstacle::rect(DVec2::new(0.0, 13.0), DVec2::new(60.0, 1.0), 0.0).unwrap()];
+    for i in 0..21 {
+        for j in 0..8 {
+            let c = DVec2::new(-60.0 + 6.0 * i as f64, -12.0 - 6.0 * j as f64);
+            obstacles.push(Obstacle::circle(c, 1.0).unwrap());
+        }
+    }
+    let world = World::new(obstacles);
+    let sonar = sonar();
+    let mut rng = ChaCha8Rng::seed_from_u64(0);
+    let mut memory = HullMemory::new(PerceptionConfig::default()).unwrap();
+    // The nearest remembered hull north of `at` (the posts are all south of the track).
+    let wall_gap = |memory: &HullMemory, at: DVec2| {
+        memory
+            .hulls()
+            .iter()
+            .filter(|h| h.vertices().iter().all(|v| v.y > 0.0))
+            .map(|h| h.distance_to_point(at))
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut at = DVec2::ZERO;
+    let north = Pose::new(at, std::f64::consts::FRAC_PI_2);
+    memory.update(0.0, &sonar.scan(&world, &[], &north, &mut rng));
+    assert!((wall_gap(&memory, at) - 12.0).abs() < 0.5);
+    let mut full = false;
+    for k in 1..=20 {
+        // Back and forth along the wall, looking south over the posts this way and that.
+        at = DVec2::new(10.0 * (0.7 * k as f64).sin(), 0.0);
+        let heading = (-90.0 + 40.0 * (1.3 * k as f64).sin()).to_radians();
+        let south = Pose::new(at, heading);
+        memory.update(0.5 * k as f64, &sonar.scan(&world, &[], &south, &mut rng));
+        full |= memory.hulls().len() == HullMemory::MAX_HULLS;
+    }
+    assert!(
+        full,
+        "the memory never filled: {} hulls",
+        memory.hulls().len()
+    );
+    assert!(
+        (wall_gap(&memory, at) - 12.0).abs() < 0.5,
+        "the wall 12 m abeam was forgotten: nearest hull {:.1} m",
+        wall_gap(&memory, at)
+    );
+}
