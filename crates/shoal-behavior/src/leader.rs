@@ -177,10 +177,14 @@ impl LeaderPilot {
         self.min_compressible_width
     }
 
-    /// The safety distance the leader's planner uses in the current formation.
+    /// The safety distance the leader's planner uses in the current formation: the enlarged
+    /// one (paper §2.3) is there so that the followers beside it fit, so a leader without
+    /// followers (a lone vehicle, as in the paper's single-AUV experiments of §1) keeps D_min.
     pub fn safety_distance(&self) -> f64 {
         if self.current.kind() == FormationKind::Inline {
             self.params.inline_safety
+        } else if self.current.follower_count() == 0 {
+            self.params.obstacle_safety
         } else {
             self.params.leader_safety()
         }

@@ -3,7 +3,9 @@
 
 use shoal_behavior::formation::{Formation, FormationKind};
 use shoal_behavior::testing::{ScriptedScan, p};
-use shoal_behavior::{BehaviorKind, LeaderBroadcast, MessageBody, Pilot, PilotStatus};
+use shoal_behavior::{
+    BehaviorKind, LeaderBroadcast, LeaderPilot, LeaderSetup, MessageBody, Pilot, PilotStatus,
+};
 use shoal_geom::{DVec2, Obstacle, Pose, SonarNoise, heading_of};
 
 use crate::{
@@ -193,6 +195,27 @@ fn safety_distance_is_enlarged_in_triangle_and_inline_safety_in_inline() {
     assert_eq!(t.decision.formation, Some(FormationKind::Inline));
     assert_eq!(pilot.safety_distance(), params.inline_safety);
     assert_eq!(pilot.safety_distance(), 10.0);
+}
+
+/// The enlarged safety distance is there so the followers beside the leader fit: a leader with
+/// none (a lone vehicle, the paper's single-AUV experiments) keeps D_min, and a leader with
+/// followers the enlarged one.
+#[test]
+fn a_leader_without_followers_keeps_the_follower_safety_distance() {
+    let params = params();
+    let lone = Formation::new(FormationKind::Custom, Vec::new()).expect("no followers");
+    let pilot = LeaderPilot::new(
+        LeaderSetup {
+            id: 0,
+            goal: p(400.0, 0.0),
+            original: lone.clone(),
+            narrow: lone,
+        },
+        params,
+    )
+    .expect("valid leader");
+    assert_eq!(pilot.safety_distance(), params.obstacle_safety);
+    assert_eq!(leader_to(p(400.0, 0.0)).safety_distance(), params.leader_safety());
 }
 
 /// What happened at one tick of a run through a gap.

@@ -13,9 +13,12 @@
 //!   and from the mouth's coast to the exit's, so the channel is the only way through.
 //! - [`RawGenerator::Clutter`] and [`RawGenerator::Mixed`]: a grid over the rectangle spanned by
 //!   the box, the starts and the goal marks the cells a disc centred anywhere in them might
-//!   touch an obstacle from (conservative); the obstacles standing on the cheapest chain of cells
-//!   from each start to the goal (a covered cell costs as much as crossing the grid) are drawn
-//!   again elsewhere, off the chain.
+//!   touch an obstacle from (conservative); the cheapest chain of cells from each start to the
+//!   goal (a covered cell costs as much as crossing the grid) is followed by a vehicle that
+//!   turns no tighter than `turn_radius_m` (pure pursuit), and the obstacles standing on the
+//!   cells its track crosses are drawn again elsewhere, off them. A disc path alone may turn a
+//!   right angle within a cell, which no vehicle without a spot turn can follow at the
+//!   clearance.
 //!
 //! Parameters are refused with the field as the file names it (`world.generator.width_min_m`),
 //! the value and why; every count and size has a limit checked before anything is allocated,
@@ -28,11 +31,20 @@ use std::fmt::Display;
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use shoal_geom::{DVec2, Obstacle, ObstacleShape, deg};
+use shoal_geom::{DVec2, Obstacle, ObstacleShape, Pose, angle_diff, deg, heading_of};
 
 use super::WORLD_STREAM;
 use super::raw::{RawGeneratedCurrent, RawGenerator};
 
+/// A pursuit along a scattering generator's chain (see `scatter::pursue`) takes at most this
+/// many steps per step's length of chain, and [`PURSUIT_EXTRA_STEPS`] more, before it is given
+/// up for the chain itself.
+const PURSUIT_STEPS_PER_LENGTH: f64 = 4.0;
+/// See [`PURSUIT_STEPS_PER_LENGTH`].
+const PURSUIT_EXTRA_STEPS: usize = 10_000;
+/// The pursuit looks 1, 2, ... this many turning radii ahead along the chain, the first track
+/// that stays in the domain being kept: a longer look turns earlier, overshooting less.
+const PURSUIT_LOOKAHEADS: usize = 3;
 /// The most sections a channel has.
 pub const MAX_SECTIONS: usize = 64;
 /// The most obstacles a scattering generator places (whether given as a count or a density).
@@ -97,7 +109,7 @@ pub struct Surroundings<'a> {
     pub run_seed: u64,
     /// Every vehicle's start, the leader's first, labelled as the file names it
     /// (`vehicles[0].start`).
-    pub starts: &'a [(String, DVec2)],
+    pub starts: &'a [(String, Pose)],
     /// The leader's goal.
     pub goal: DVec2,
     /// The obstacles listed in `world.obstacles`.
@@ -105,6 +117,9 @@ pub struct Surroundings<'a> {
     /// The clearance used when the generator gives none: the narrow formation's safety distance
     /// (`behavior.inline_safety`) + the hull's bounding radius + [`CLEARANCE_MARGIN_M`], m.
     pub default_clearance_m: f64,
+    /// The turning radius used when a scattering generator gives none: `behavior.turning_radius`,
+    /// m.
+    pub default_turn_radius_m: f64,
     /// Whether the scenario's own `current` is set (a generated current then is refused).
     pub has_current: bool,
 }
@@ -199,9 +214,16 @@ pub struct ScatterLayout {
     pub clearance_m: f64,
     /// Obstacles drawn again elsewhere because they stood on the path.
     pub moved: usize,
-    /// For every start (the leader's first), a path the disc can travel to the goal: the start,
-    /// the centres of a chain of side-by-side free cells, the goal.
+    /// The radius the paths never turn tighter than, m (0: no bound).
+    pub turn_radius_m: f64,
+    /// For every start (the leader's first), a path the disc can travel to the goal: from the
+    /// start, on its heading, the track of a vehicle turning no tighter than `turn_radius_m`
+    /// that pursues the cheapest chain of side-by-side cells, every cell it crosses free, then
+    /// the goal; or, with no bound (or where that track would leave the rectangle or cross a
+    /// listed obstacle), the start, the chain's cell centres and the goal.
     pub paths: Vec<Vec<DVec2>>,
+    /// How many of `paths` are chains of cells although a turning radius was asked for.
+    pub unsmoothed: usize,
 }
 
 /// Expands `raw` in `around`: the generator's obstacles (and current), or why its parameters
@@ -597,7 +619,7 @@ mod channel {
         around
             .starts
             .first()
-            .map(|(_, p)| *p)
+            .map(|(_, p)| p.position)
             .ok_or_else(|| internal("no leader start"))
     }
 
@@ -835,15 +857,15 @@ mod channel {
         around: &Surroundings<'_>,
         land: &[Obstacle],
     ) -> Result<(), GeneratorError> {
-        let goal = ("goal".to_string(), around.goal);
-        for (label, point) in around.starts.iter().chain(std::iter::once(&goal)) {
+        let points = around.starts.iter().map(|(l, p)| (l.as_str(), p.position));
+        for (label, point) in points.chain([("goal", around.goal)]) {
             let d = land
                 .iter()
-                .map(|o| o.distance_to_point(*point))
+                .map(|o| o.distance_to_point(point))
                 .fold(f64::INFINITY, f64::min);
             if d < p.keep_clear_m {
                 return Err(GeneratorError {
-                    field: label.clone(),
+                    field: label.to_string(),
                     value: format!("({:.2}, {:.2})", point.x, point.y),
                     reason: format!(
                         "lies {d:.2} m from the generated channel's land \
@@ -918,6 +940,7 @@ mod scatter {
         min_gap_m: f64,
         keep_clear_m: f64,
         clearance_m: f64,
+        turn_radius_m: f64,
     }
 
     /// The fields both families share, borrowed from the raw variant.
@@ -934,6 +957,7 @@ mod scatter {
         min_gap_m: f64,
         keep_clear_m: f64,
         clearance_m: Option<f64>,
+        turn_radius_m: Option<f64>,
     }
 
     impl Params {
@@ -957,6 +981,7 @@ mod scatter {
                     min_gap_m,
                     keep_clear_m,
                     clearance_m,
+                    turn_radius_m,
                 } => Self::common(
                     Common {
                         seed: *seed,
@@ -971,6 +996,7 @@ mod scatter {
                         min_gap_m: *min_gap_m,
                         keep_clear_m: *keep_clear_m,
                         clearance_m: *clearance_m,
+                        turn_radius_m: *turn_radius_m,
                     },
                     None,
                     around,
@@ -997,6 +1023,7 @@ mod scatter {
                     min_gap_m,
                     keep_clear_m,
                     clearance_m,
+                    turn_radius_m,
                 } => {
                     let rocks = Rocks {
                         fraction: probability("rock_fraction", *rock_fraction)?,
@@ -1035,6 +1062,7 @@ mod scatter {
                             min_gap_m: *min_gap_m,
                             keep_clear_m: *keep_clear_m,
                             clearance_m: *clearance_m,
+                            turn_radius_m: *turn_radius_m,
                         },
                         Some(rocks),
                         around,
@@ -1090,6 +1118,10 @@ mod scatter {
                 min_gap_m: margin("min_gap_m", c.min_gap_m)?,
                 keep_clear_m: margin("keep_clear_m", c.keep_clear_m)?,
                 clearance_m: clearance(c.clearance_m, around.default_clearance_m)?,
+                turn_radius_m: match c.turn_radius_m {
+                    Some(r) => margin("turn_radius_m", r)?,
+                    None => margin("turn_radius_m", around.default_turn_radius_m)?,
+                },
             })
         }
 
@@ -1374,7 +1406,7 @@ mod scatter {
         let keep = around
             .starts
             .iter()
-            .map(|(_, q)| *q)
+            .map(|(_, q)| q.position)
             .chain(std::iter::once(around.goal))
             .all(|q| c.obstacle.distance_to_point(q) >= p.keep_clear_m);
         keep && around
@@ -1591,6 +1623,7 @@ mod scatter {
         on_path: Vec<bool>,
         removed: usize,
         paths: Vec<Vec<DVec2>>,
+        unsmoothed: usize,
     }
 
     /// Marks the chain from every start to the goal and takes away the placed obstacles
@@ -1606,14 +1639,15 @@ mod scatter {
         let start_cells: Vec<usize> = around
             .starts
             .iter()
-            .map(|(_, p)| grid.cell_of(*p))
+            .map(|(_, p)| grid.cell_of(p.position))
             .collect();
         let parent = chains_to_goal(grid, &blocking, goal, &start_cells);
         let mut on_path = vec![false; grid.len()];
         let mut removed = 0;
         let mut paths = Vec::with_capacity(around.starts.len());
+        let mut unsmoothed = 0;
         for (label, start) in around.starts {
-            let mut cell = grid.cell_of(*start);
+            let mut cell = grid.cell_of(start.position);
             if parent[cell].is_none() || blocking.fixed[cell] || blocking.fixed[goal] {
                 return Err(GeneratorError {
                     field: "world.obstacles".to_string(),
@@ -1625,28 +1659,169 @@ mod scatter {
                     ),
                 });
             }
-            let mut path = vec![*start];
+            let mut chain = vec![start.position];
+            let mut cells = Vec::new();
             loop {
-                path.push(grid.centre(cell));
+                chain.push(grid.centre(cell));
+                cells.push(cell);
+                match parent[cell] {
+                    Some(up) if up as usize != cell => cell = up as usize,
+                    _ => break,
+                }
+            }
+            chain.push(around.goal);
+            // The way a vehicle turning no tighter than the radius takes along the chain, where
+            // it stays in the rectangle and off the listed obstacles; else the chain itself.
+            let smooth = (p.turn_radius_m > 0.0)
+                .then(|| {
+                    let step = 0.5 * grid.cell.min_element();
+                    let max = grid.min + DVec2::new(grid.nx as f64, grid.ny as f64) * grid.cell;
+                    (1..=PURSUIT_LOOKAHEADS).find_map(|k| {
+                        let lookahead = k as f64 * p.turn_radius_m;
+                        pursue(
+                            &chain,
+                            start.heading,
+                            p.turn_radius_m,
+                            lookahead,
+                            step,
+                            (grid.min, max),
+                        )
+                    })
+                })
+                .flatten()
+                .and_then(|track| {
+                    let crossed = cells_along(grid, &track);
+                    crossed
+                        .iter()
+                        .all(|&c| !blocking.fixed[c])
+                        .then_some((track, crossed))
+                });
+            if smooth.is_none() && p.turn_radius_m > 0.0 {
+                unsmoothed += 1;
+            }
+            let (path, crossed) = smooth.unwrap_or((chain, cells));
+            for cell in crossed {
                 if !on_path[cell] {
                     on_path[cell] = true;
                     if blocking.placed[cell] > 0 {
                         removed += remove_covering(grid, placed, cell);
                     }
                 }
-                match parent[cell] {
-                    Some(up) if up as usize != cell => cell = up as usize,
-                    _ => break,
-                }
             }
-            path.push(around.goal);
             paths.push(path);
         }
         Ok(Opened {
             on_path,
             removed,
             paths,
+            unsmoothed,
         })
+    }
+
+    /// The track of a vehicle that turns no tighter than `radius` and pursues the point
+    /// `lookahead` ahead of it along `chain` (pure pursuit, Coulter 1992), from the chain's first
+    /// point on `heading` to its last, in steps of `step`: its heading changes by at most
+    /// `step / radius` per step, so it never turns tighter than `radius` (the last step, onto the
+    /// chain's end, aside). `None` when it has not arrived within a bounded number of steps (it
+    /// circles an end it cannot turn onto) or leaves the rectangle from `lo` to `hi`.
+    fn pursue(
+        chain: &[DVec2],
+        heading: f64,
+        radius: f64,
+        lookahead: f64,
+        step: f64,
+        (lo, hi): (DVec2, DVec2),
+    ) -> Option<Vec<DVec2>> {
+        let mut arc = Vec::with_capacity(chain.len());
+        let mut total = 0.0;
+        arc.push(0.0);
+        for w in chain.windows(2) {
+            total += w[0].distance(w[1]);
+            arc.push(total);
+        }
+        let point_at = |s: f64| {
+            let k = arc.partition_point(|&a| a <= s).clamp(1, chain.len() - 1);
+            let (a, b) = (chain[k - 1], chain[k]);
+            let len = arc[k] - arc[k - 1];
+            if len > 0.0 {
+                a.lerp(b, ((s - arc[k - 1]) / len).clamp(0.0, 1.0))
+            } else {
+                b
+            }
+        };
+        // The arc length of the chain's point nearest `q` within [from, to].
+        let nearest_arc = |q: DVec2, from: f64, to: f64| {
+            let mut best = (f64::INFINITY, from);
+            for k in arc.partition_point(|&a| a <= from).max(1)..chain.len() {
+                if arc[k - 1] > to {
+                    break;
+                }
+                let (a, b) = (chain[k - 1], chain[k]);
+                let ab = b - a;
+                let t = if ab.length_squared() > 0.0 {
+                    ((q - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let d = q.distance(a + ab * t);
+                if d < best.0 {
+                    best = (d, arc[k - 1] + t * (arc[k] - arc[k - 1]));
+                }
+            }
+            best.1.max(from)
+        };
+        let end = *chain.last()?;
+        let max_turn = step / radius;
+        let max_steps = (PURSUIT_STEPS_PER_LENGTH * total / step) as usize + PURSUIT_EXTRA_STEPS;
+        let (mut at, mut h, mut s) = (chain[0], heading, 0.0);
+        let mut track = vec![at];
+        for _ in 0..max_steps {
+            if at.distance(end) <= step {
+                track.push(end);
+                return Some(track);
+            }
+            let aim = point_at((s + lookahead).min(total));
+            h += angle_diff(heading_of(aim - at), h).clamp(-max_turn, max_turn);
+            at += DVec2::new(h.cos(), h.sin()) * step;
+            if !(at.cmpge(lo).all() && at.cmple(hi).all()) {
+                return None;
+            }
+            track.push(at);
+            s = nearest_arc(at, s, s + 2.0 * lookahead);
+        }
+        None
+    }
+
+    /// Every cell a point moving along `track` passes through: sampled at a quarter of a cell,
+    /// with both cells beside a diagonal step (the corner the track may have cut).
+    fn cells_along(grid: &Grid, track: &[DVec2]) -> Vec<usize> {
+        let h = 0.25 * grid.cell.min_element();
+        let mut cells = Vec::new();
+        let mut last: Option<(usize, usize)> = None;
+        let mut visit = |q: DVec2, cells: &mut Vec<usize>| {
+            let (i, j) = (grid.column(q.x), grid.row(q.y));
+            if let Some((pi, pj)) = last {
+                if (pi, pj) == (i, j) {
+                    return;
+                }
+                if pi != i && pj != j {
+                    cells.push(pj * grid.nx + i);
+                    cells.push(j * grid.nx + pi);
+                }
+            }
+            cells.push(j * grid.nx + i);
+            last = Some((i, j));
+        };
+        for w in track.windows(2) {
+            let n = (w[0].distance(w[1]) / h).ceil().max(1.0) as usize;
+            for k in 0..n {
+                visit(w[0].lerp(w[1], k as f64 / n as f64), &mut cells);
+            }
+        }
+        if let Some(&q) = track.last() {
+            visit(q, &mut cells);
+        }
+        cells
     }
 
     /// Takes away the placed obstacles covering `cell`; returns how many.
@@ -1716,7 +1891,7 @@ mod scatter {
         around
             .starts
             .iter()
-            .map(|(_, q)| *q)
+            .map(|(_, q)| q.position)
             .chain([around.goal])
             .fold((p.box_min, p.box_max), |(lo, hi), q| (lo.min(q), hi.max(q)))
     }
@@ -1772,7 +1947,9 @@ mod scatter {
                 cell_m: grid.cell,
                 clearance_m: p.clearance_m,
                 moved,
+                turn_radius_m: p.turn_radius_m,
                 paths: opened.paths,
+                unsmoothed: opened.unsmoothed,
             }),
         })
     }

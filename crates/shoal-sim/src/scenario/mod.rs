@@ -599,10 +599,10 @@ impl Scenario {
                         "give either world.field or world.generator, not both",
                     ));
                 }
-                let starts: Vec<(String, DVec2)> = vehicles
+                let starts: Vec<(String, Pose)> = vehicles
                     .iter()
                     .zip(&file_index)
-                    .map(|(v, &i)| (format!("vehicles[{i}].start"), v.start.position))
+                    .map(|(v, &i)| (format!("vehicles[{i}].start"), v.start))
                     .collect();
                 let around = generate::Surroundings {
                     run_seed: raw.seed,
@@ -612,6 +612,7 @@ impl Scenario {
                     default_clearance_m: raw.behavior.inline_safety
                         + hull_radius
                         + generate::CLEARANCE_MARGIN_M,
+                    default_turn_radius_m: raw.behavior.turning_radius,
                     has_current: raw.current != RawCurrent::None,
                 };
                 let g =

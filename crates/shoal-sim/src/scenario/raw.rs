@@ -563,6 +563,10 @@ pub enum RawGenerator {
         /// (default: `behavior.inline_safety` + the hull's bounding radius + 0.5 m).
         #[serde(default)]
         clearance_m: Option<f64>,
+        /// The disc's way never turns tighter than this, m, so a vehicle that cannot turn on
+        /// the spot can take it (default: `behavior.turning_radius`; 0: any chain of cells).
+        #[serde(default)]
+        turn_radius_m: Option<f64>,
     },
     /// Cylinders, rotated rectangles and irregular rocks (convex and concave), as in the
     /// paper's complex scenes.
@@ -630,6 +634,10 @@ pub enum RawGenerator {
         /// (default: `behavior.inline_safety` + the hull's bounding radius + 0.5 m).
         #[serde(default)]
         clearance_m: Option<f64>,
+        /// The disc's way never turns tighter than this, m, so a vehicle that cannot turn on
+        /// the spot can take it (default: `behavior.turning_radius`; 0: any chain of cells).
+        #[serde(default)]
+        turn_radius_m: Option<f64>,
     },
 }
 

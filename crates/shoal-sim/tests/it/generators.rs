@@ -115,6 +115,29 @@ fn assert_disc_travels(world: &World, path: &[DVec2], radius: f64, from: DVec2, 
     }
 }
 
+/// `path` never turns tighter than `radius`: from `heading` at its start, the heading changes by
+/// at most a step's length over the radius between one step and the next (the last step, onto
+/// the goal, aside).
+fn assert_turns_no_tighter(path: &[DVec2], heading: f64, radius: f64) {
+    let n = path.len();
+    assert!(n >= 3, "a path of {n} points");
+    let mut h = heading;
+    for k in 0..n - 2 {
+        let step = path[k + 1] - path[k];
+        let next = step.y.atan2(step.x);
+        let turn = shoal_sim::shoal_geom::angle_diff(next, h).abs();
+        assert!(
+            turn <= step.length() / radius + 1e-9,
+            "at ({:.2}, {:.2}) the path turns {:.3} deg in {:.3} m (radius {radius} m)",
+            path[k].x,
+            path[k].y,
+            turn.to_degrees(),
+            step.length()
+        );
+        h = next;
+    }
+}
+
 #[test]
 fn every_generated_scenario_validates_and_draws_its_world_from_the_run_seed() {
     for name in GENERATED {
@@ -206,9 +229,12 @@ fn bundled_fields_keep_a_path_for_every_start() {
             let s = load(name, seed);
             let f = scatter(&s);
             assert_eq!(f.paths.len(), s.vehicles.len());
+            assert_eq!(f.turn_radius_m, s.behavior.turning_radius);
+            assert_eq!(f.unsmoothed, 0, "{name} seed {seed}");
             for (v, path) in s.vehicles.iter().zip(&f.paths) {
                 assert_disc_travels(&s.world, path, f.clearance_m, v.start.position, s.goal);
                 assert_inside(path, f.domain_min, f.domain_max);
+                assert_turns_no_tighter(path, v.start.heading, f.turn_radius_m);
             }
         }
     }
@@ -439,7 +465,8 @@ proptest! {
 
     /// Over seeds and parameters, sparse to dense: the count is kept, every obstacle keeps
     /// clear of the start and goal and lies in the box, and a disc of the clearance travels
-    /// from the start to the goal along the returned path.
+    /// from the start to the goal along the returned path, which (when it could be smoothed)
+    /// never turns tighter than the turning radius asked for.
     #[test]
     fn fields_keep_a_path_for_any_parameters(
         seed in any::<u64>(),
@@ -451,6 +478,7 @@ proptest! {
         rock_fraction in 0.0f64..=0.5,
         clearance in 3.0f64..12.0,
         min_gap in 0.0f64..3.0,
+        turn_radius in prop_oneof![Just(0.0), 5.0f64..40.0],
     ) {
         // At most a fifth of the box under bounding circles, so the obstacles fit (denser
         // asks are refused by name, tested below).
@@ -465,7 +493,8 @@ proptest! {
             "seed: {seed}, box_min_m: {box_min:?}, box_max_m: {box_max:?}, count: {count}, \
              radius_min_m: {}, radius_max_m: {}, rect_fraction: {rect_fraction}, \
              rect_side_min_m: 2.0, rect_side_max_m: 8.0, keep_clear_m: {keep}, \
-             min_gap_m: {min_gap}, clearance_m: Some({clearance})",
+             min_gap_m: {min_gap}, clearance_m: Some({clearance}), \
+             turn_radius_m: Some({turn_radius})",
             radius.0, radius.0 + radius.1
         );
         let generator = if mixed {
@@ -493,12 +522,16 @@ proptest! {
         prop_assert_eq!(f.paths.len(), 1);
         assert_disc_travels(&s.world, &f.paths[0], clearance, DVec2::ZERO, goal);
         assert_inside(&f.paths[0], f.domain_min, f.domain_max);
+        if turn_radius > 0.0 && f.unsmoothed == 0 {
+            assert_turns_no_tighter(&f.paths[0], 0.0, turn_radius);
+        }
         let again = Scenario::from_ron(&text, "prop.ron").unwrap();
         prop_assert_eq!(world_bits(&s), world_bits(&again));
     }
 }
 
-/// Every seed of the robustness sweep (1-200) gives every bundled generated scene its world.
+/// Every seed of the robustness sweep (1-200) gives every bundled generated scene its world,
+/// each scattered field with paths a vehicle turning on its turning radius can follow.
 #[test]
 fn every_seed_of_the_robustness_sweep_gives_a_world() {
     std::thread::scope(|scope| {
@@ -511,8 +544,10 @@ fn every_seed_of_the_robustness_sweep_gives_a_world() {
                         for seed in 1..=200 {
                             let mut r = raw.clone();
                             r.seed = seed;
-                            if let Err(e) = Scenario::validate(r, name) {
-                                panic!("{name} --seed {seed}: {e}");
+                            let s = Scenario::validate(r, name)
+                                .unwrap_or_else(|e| panic!("{name} --seed {seed}: {e}"));
+                            if let Some(Layout::Scatter(f)) = &s.generated {
+                                assert_eq!(f.unsmoothed, 0, "{name} --seed {seed}");
                             }
                         }
                     }
