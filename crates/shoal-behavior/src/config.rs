@@ -189,6 +189,13 @@ impl Default for BehaviorParams {
     }
 }
 
+/// The largest value any behaviour parameter takes (m, s, m/s or degrees): far beyond any
+/// sensible setting, and a bound that keeps every product of them finite.
+pub(crate) const MAX_PARAMETER: f64 = 1e6;
+/// The longest separation horizon, s: each predicted track holds a point per half second, and
+/// a decision predicts a few dozen of them.
+pub(crate) const MAX_SEPARATION_HORIZON_S: f64 = 300.0;
+
 impl BehaviorParams {
     /// The leader's safety distance in the original formation: D_min + 2 d_min (the paper's
     /// "D_min = d_min + 2 d_min", read as in DESIGN.md §3.3), so the followers beside it fit.
@@ -275,11 +282,11 @@ impl BehaviorParams {
             ("tight_speed", self.tight_speed),
         ];
         for (field, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
+            if !(value.is_finite() && value > 0.0 && value <= MAX_PARAMETER) {
                 return Err(BehaviorError::Parameter {
                     field,
                     value,
-                    expected: "finite and > 0",
+                    expected: "> 0 and at most 1e6",
                 });
             }
         }
@@ -298,13 +305,20 @@ impl BehaviorParams {
             ("column_wait_s", self.column_wait_s),
         ];
         for (field, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
+            if !(value.is_finite() && (0.0..=MAX_PARAMETER).contains(&value)) {
                 return Err(BehaviorError::Parameter {
                     field,
                     value,
-                    expected: "finite and >= 0",
+                    expected: ">= 0 and at most 1e6",
                 });
             }
+        }
+        if self.separation_horizon_s > MAX_SEPARATION_HORIZON_S {
+            return Err(BehaviorError::Parameter {
+                field: "separation_horizon_s",
+                value: self.separation_horizon_s,
+                expected: "at most 300 s (each predicted track is a step per 0.5 s)",
+            });
         }
         if self.min_speed > self.max_speed {
             return Err(BehaviorError::Parameter {

@@ -25,5 +25,8 @@ pub use perception::{
     PerceptionError, Sighting, cluster_hulls, cluster_hulls_excluding, free_water_allowance,
 };
 pub use shape::{Obstacle, ObstacleShape, ShapeError};
-pub use sonar::{Scan, SectorLayout, Sonar, SonarConfig, SonarError, SonarHit, SonarNoise};
+pub use sonar::{
+    MAX_BEAMS_PER_SECTOR, MAX_RANGE_M, MAX_SECTORS, Scan, SectorLayout, Sonar, SonarConfig,
+    SonarError, SonarHit, SonarNoise,
+};
 pub use world::World;

@@ -21,6 +21,15 @@ use crate::body::VehicleHull;
 use crate::math::{DVec2, Pose, approx_atan2, heading_vector, wrap_angle};
 use crate::world::World;
 
+/// The most sectors a fan is divided into: far more than any forward-looking sonar resolves
+/// (the paper's N is 64), and a bound on the work per ping.
+pub const MAX_SECTORS: usize = 1024;
+/// The most beams cast per sector.
+pub const MAX_BEAMS_PER_SECTOR: usize = 64;
+/// The longest sonar range, m (the working range of coordinates is far larger, so a ping never
+/// reaches past it).
+pub const MAX_RANGE_M: f64 = 100_000.0;
+
 /// Why a sonar or sector configuration was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SonarError {
@@ -30,14 +39,18 @@ pub enum SonarError {
         /// The opening given, in degrees.
         degrees: f64,
     },
-    /// A count (sectors, beams per sector) is zero.
-    #[error("{field} must be at least 1, got 0")]
-    ZeroCount {
+    /// A count (sectors, beams per sector) is zero or above its limit.
+    #[error("{field} must be a whole number from 1 to {max}, got {value}")]
+    Count {
         /// The offending field.
         field: &'static str,
+        /// Its value.
+        value: usize,
+        /// The largest allowed.
+        max: usize,
     },
-    /// A distance is not positive and finite.
-    #[error("{field} must be a positive finite distance, got {value} m")]
+    /// A distance is not positive, finite and at most [`MAX_RANGE_M`].
+    #[error("{field} must be a positive distance of at most {MAX_RANGE_M} m, got {value} m")]
     Distance {
         /// The offending field.
         field: &'static str,
@@ -71,8 +84,12 @@ impl SectorLayout {
                 degrees: opening.to_degrees(),
             });
         }
-        if count == 0 {
-            return Err(SonarError::ZeroCount { field: "sectors" });
+        if !(1..=MAX_SECTORS).contains(&count) {
+            return Err(SonarError::Count {
+                field: "sectors",
+                value: count,
+                max: MAX_SECTORS,
+            });
         }
         Ok(Self {
             opening: opening.min(TAU),
@@ -185,15 +202,20 @@ impl Sonar {
     /// Validates the configuration.
     pub fn new(config: SonarConfig) -> Result<Self, SonarError> {
         let layout = SectorLayout::new(config.opening, config.sectors)?;
-        if !(config.max_range.is_finite() && config.max_range > 0.0) {
+        if !(config.max_range.is_finite()
+            && config.max_range > 0.0
+            && config.max_range <= MAX_RANGE_M)
+        {
             return Err(SonarError::Distance {
                 field: "max_range",
                 value: config.max_range,
             });
         }
-        if config.beams_per_sector == 0 {
-            return Err(SonarError::ZeroCount {
+        if !(1..=MAX_BEAMS_PER_SECTOR).contains(&config.beams_per_sector) {
+            return Err(SonarError::Count {
                 field: "beams_per_sector",
+                value: config.beams_per_sector,
+                max: MAX_BEAMS_PER_SECTOR,
             });
         }
         let n = config.noise;

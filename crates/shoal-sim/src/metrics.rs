@@ -197,6 +197,17 @@ impl Metrics {
                     failure.at.y
                 )
             }
+            Outcome::NumericalFailure {
+                time_s,
+                vehicle,
+                quantity,
+                value,
+            } => {
+                format!(
+                    "vehicle {vehicle}'s state diverged at t = {time_s:.2} s: {quantity} = {value:e} \
+                     (the integration failed; see docs/limits.md)"
+                )
+            }
             Outcome::Timeout { time_s } => {
                 format!("the duration ({time_s:.0} s) passed before every vehicle arrived")
             }

@@ -261,5 +261,30 @@ impl Observer for Recorder<'_> {
 
     fn on_finish(&mut self, outcome: &Outcome) {
         self.recording.outcome = Some(*outcome);
+        // The state at the outcome is the last frame, on the recording rate or not (a collision
+        // between two recorded ticks is shown where it happened). Only the frames gain it: the
+        // formation statistics stay on the recording rate.
+        let recorded = self
+            .recording
+            .frames
+            .last()
+            .is_some_and(|f| f.time_s == self.last_time_s);
+        if self.keep_frames && !recorded && !self.last.is_empty() {
+            let formation = self.last.first().and_then(|l| l.formation);
+            let delta = if self.last.len() >= 2 {
+                self.positions.clear();
+                self.positions
+                    .extend(self.last.iter().map(|v| v.pose.position));
+                deviation(&self.positions, self.scenario.formation_of(formation)).ok()
+            } else {
+                None
+            };
+            self.recording.frames.push(Frame {
+                time_s: self.last_time_s,
+                vehicles: self.last.clone(),
+                formation,
+                delta,
+            });
+        }
     }
 }

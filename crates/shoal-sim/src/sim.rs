@@ -93,6 +93,18 @@ pub enum Outcome {
         /// Why, and where.
         failure: shoal_behavior::PilotFailure,
     },
+    /// A vehicle's state stopped being a number, or grew beyond what any vehicle does (the
+    /// integration diverged): the run cannot go on, and says which quantity of whose state.
+    NumericalFailure {
+        /// When, s.
+        time_s: f64,
+        /// Which vehicle.
+        vehicle: usize,
+        /// Which quantity, as trajectory.csv names it (`x`, `y`, `psi`, `u`, `v`, `r`).
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The scenario's duration passed first.
     Timeout {
         /// The duration, s.
@@ -109,6 +121,7 @@ impl Outcome {
             Self::NoAdmissibleHeading { .. } => "no_admissible_heading",
             Self::Stuck { .. } => "stuck",
             Self::Failed { failure, .. } => failure.kind.name(),
+            Self::NumericalFailure { .. } => "numerical_failure",
             Self::Timeout { .. } => "timeout",
         }
     }
@@ -121,9 +134,35 @@ impl Outcome {
             | Self::NoAdmissibleHeading { time_s, .. }
             | Self::Stuck { time_s, .. }
             | Self::Failed { time_s, .. }
+            | Self::NumericalFailure { time_s, .. }
             | Self::Timeout { time_s } => time_s,
         }
     }
+}
+
+/// No vehicle of the workspace goes faster than this through the water or over ground, m/s,
+/// nor turns faster than [`DIVERGED_YAW_RATE`]: a state beyond either is a diverged integration.
+pub const DIVERGED_SPEED_MPS: f64 = 100.0;
+/// See [`DIVERGED_SPEED_MPS`], rad/s (about 57 turns a minute).
+pub const DIVERGED_YAW_RATE: f64 = 6.0;
+
+/// The first quantity of `sample`'s state that is not finite or beyond any vehicle's reach,
+/// with its value. Positions are bounded too: ten times the working range of the scenario.
+fn diverged(sample: &VehicleSample) -> Option<(&'static str, f64)> {
+    let p = sample.pose.position;
+    let nu = sample.nu;
+    let far = 10.0 * crate::scenario::MAX_COORDINATE_M;
+    [
+        ("x", p.x, far),
+        ("y", p.y, far),
+        ("psi", sample.pose.heading, 1e6),
+        ("u", nu.u, DIVERGED_SPEED_MPS),
+        ("v", nu.v, DIVERGED_SPEED_MPS),
+        ("r", nu.r, DIVERGED_YAW_RATE),
+    ]
+    .into_iter()
+    .find(|(_, value, limit)| !value.is_finite() || value.abs() > *limit)
+    .map(|(quantity, value, _)| (quantity, value))
 }
 
 /// One vehicle at one tick, as observers see it.
@@ -557,6 +596,16 @@ impl<'s> Simulation<'s> {
     /// touched when it lies within the hull radius of a probe point: the nearest one within the
     /// larger reach is then also the nearest within the radius.
     fn check_outcome(&self, t: f64) -> Option<Outcome> {
+        for (i, sample) in self.samples.iter().enumerate() {
+            if let Some((quantity, value)) = diverged(sample) {
+                return Some(Outcome::NumericalFailure {
+                    time_s: t,
+                    vehicle: i,
+                    quantity,
+                    value,
+                });
+            }
+        }
         // Two hulls whose centres are farther apart than a hull's length (both half centre lines
         // and both radii) plus a centimetre for rounding cannot touch: the exact segment distance
         // is only computed for pairs nearer than that.

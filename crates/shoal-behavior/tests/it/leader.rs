@@ -215,7 +215,10 @@ fn a_leader_without_followers_keeps_the_follower_safety_distance() {
     )
     .expect("valid leader");
     assert_eq!(pilot.safety_distance(), params.obstacle_safety);
-    assert_eq!(leader_to(p(400.0, 0.0)).safety_distance(), params.leader_safety());
+    assert_eq!(
+        leader_to(p(400.0, 0.0)).safety_distance(),
+        params.leader_safety()
+    );
 }
 
 /// What happened at one tick of a run through a gap.

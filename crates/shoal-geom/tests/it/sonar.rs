@@ -2,8 +2,8 @@ use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use shoal_geom::{
-    DVec2, Obstacle, Pose, SectorLayout, Sonar, SonarConfig, SonarError, SonarNoise, VehicleHull,
-    World, deg, heading_vector,
+    DVec2, MAX_BEAMS_PER_SECTOR, MAX_RANGE_M, MAX_SECTORS, Obstacle, Pose, SectorLayout, Sonar,
+    SonarConfig, SonarError, SonarNoise, VehicleHull, World, deg, heading_vector,
 };
 
 fn rng(seed: u64) -> ChaCha8Rng {
@@ -37,20 +37,46 @@ fn pose() -> impl Strategy<Value = Pose> {
 #[test]
 fn invalid_configurations_are_refused() {
     let ok = SonarConfig::default();
-    assert_eq!(
-        Sonar::new(SonarConfig { sectors: 0, ..ok }).unwrap_err(),
-        SonarError::ZeroCount { field: "sectors" }
-    );
-    assert_eq!(
+    for sectors in [0, MAX_SECTORS + 1, 1_000_000_000, usize::MAX] {
+        assert_eq!(
+            Sonar::new(SonarConfig { sectors, ..ok }).unwrap_err(),
+            SonarError::Count {
+                field: "sectors",
+                value: sectors,
+                max: MAX_SECTORS
+            }
+        );
+    }
+    for beams_per_sector in [0, MAX_BEAMS_PER_SECTOR + 1, usize::MAX] {
+        assert_eq!(
+            Sonar::new(SonarConfig {
+                beams_per_sector,
+                ..ok
+            })
+            .unwrap_err(),
+            SonarError::Count {
+                field: "beams_per_sector",
+                value: beams_per_sector,
+                max: MAX_BEAMS_PER_SECTOR
+            }
+        );
+    }
+    // The largest counts are taken (and cost no more than their product of beams).
+    assert!(
         Sonar::new(SonarConfig {
-            beams_per_sector: 0,
+            sectors: MAX_SECTORS,
+            beams_per_sector: MAX_BEAMS_PER_SECTOR,
             ..ok
         })
-        .unwrap_err(),
-        SonarError::ZeroCount {
-            field: "beams_per_sector"
-        }
+        .is_ok()
     );
+    assert!(matches!(
+        Sonar::new(SonarConfig {
+            max_range: 2.0 * MAX_RANGE_M,
+            ..ok
+        }),
+        Err(SonarError::Distance { .. })
+    ));
     assert!(matches!(
         Sonar::new(SonarConfig {
             opening: deg(361.0),

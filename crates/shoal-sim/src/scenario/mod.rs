@@ -15,7 +15,8 @@ use shoal_behavior::BehaviorParams;
 use shoal_behavior::formation::{Formation, FormationKind, Slot, virtual_target};
 use shoal_behavior::planner::SectorPlannerConfig;
 use shoal_geom::{
-    DVec2, Obstacle, PerceptionConfig, Pose, Sonar, SonarConfig, SonarNoise, World, deg,
+    DVec2, MAX_RANGE_M, Obstacle, PerceptionConfig, Pose, Sonar, SonarConfig, SonarError,
+    SonarNoise, World, deg,
 };
 use shoal_vehicle::{Current, Fossen3DofParams, GaussMarkov, Hull, KinematicParams, TimeStep};
 
@@ -25,6 +26,39 @@ use raw::{RawCurrent, RawFormation, RawObstacle, RawRole, RawScenario};
 /// The largest scenario file read, bytes: far beyond any hand-written or generated scene, and
 /// small enough that reading it cannot exhaust memory.
 pub const MAX_FILE_BYTES: u64 = 16 << 20;
+/// The most vehicles a scenario has (leader and followers).
+pub const MAX_VEHICLES: usize = 1000;
+/// The most vehicle states a run records (duration × record rate × vehicles): each takes
+/// about 130 bytes in memory.
+pub const MAX_RECORDED_SAMPLES: f64 = 8e6;
+/// The strongest current a scenario may give, m/s.
+pub const MAX_CURRENT_MPS: f64 = 5.0;
+/// Every coordinate of the world (starts, goal, obstacles, boxes) lies within this of the
+/// origin, m: there f64 keeps positions to about a nanometre, so motion, contact and distances
+/// keep their precision (at 1e16 m a step of a metre is lost).
+pub const MAX_COORDINATE_M: f64 = 1e7;
+
+const START_RANGE: &str =
+    "must be (x, y, heading_deg) with x and y within ±1e7 m and the heading within ±3600 degrees";
+
+fn within_working_range(p: DVec2) -> bool {
+    p.is_finite() && p.abs().max_element() <= MAX_COORDINATE_M
+}
+
+fn valid_start(x: f64, y: f64, heading_deg: f64) -> bool {
+    within_working_range(DVec2::new(x, y)) && heading_deg.is_finite() && heading_deg.abs() <= 3600.0
+}
+
+/// A number as an error message shows it: plainly, or in scientific notation when it would
+/// take more than a dozen digits.
+fn compact(value: f64) -> String {
+    let magnitude = value.abs();
+    if value == 0.0 || !value.is_finite() || (1e-4..1e9).contains(&magnitude) {
+        value.to_string()
+    } else {
+        format!("{value:e}")
+    }
+}
 
 /// Why a scenario could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -231,13 +265,14 @@ impl Checker<'_> {
     }
 
     fn finite_point(&self, field: &str, p: (f64, f64)) -> Result<DVec2, ScenarioError> {
-        if p.0.is_finite() && p.1.is_finite() {
-            Ok(DVec2::new(p.0, p.1))
+        let q = DVec2::new(p.0, p.1);
+        if within_working_range(q) {
+            Ok(q)
         } else {
             Err(self.invalid(
                 field,
-                format!("({}, {})", p.0, p.1),
-                "coordinates must be finite",
+                format!("({}, {})", compact(p.0), compact(p.1)),
+                format!("coordinates must lie within ±{MAX_COORDINATE_M:e} m (the working range)"),
             ))
         }
     }
@@ -263,6 +298,13 @@ impl Checker<'_> {
                 distance,
                 angle_deg,
             } => Formation::triangle(*distance, deg(*angle_deg)),
+            RawFormation::Inline { followers, .. } if *followers > MAX_VEHICLES - 1 => {
+                return Err(self.invalid(
+                    format!("{field}.followers"),
+                    followers,
+                    format!("a group has at most {MAX_VEHICLES} vehicles"),
+                ));
+            }
             RawFormation::Inline { spacing, followers } => Formation::inline(*spacing, *followers),
             RawFormation::FiveVehicle => Ok(Formation::five_vehicle()),
             RawFormation::Slots(slots) => Formation::new(
@@ -457,6 +499,29 @@ impl Scenario {
         };
         let hull_radius = model.hull().bounding_radius();
 
+        if raw.vehicles.len() > MAX_VEHICLES {
+            return Err(c.invalid(
+                "vehicles",
+                format!("{} vehicles", raw.vehicles.len()),
+                format!("a scenario has at most {MAX_VEHICLES} vehicles"),
+            ));
+        }
+        // A run keeps every recorded frame in memory: the frames it can have are bounded.
+        let samples = (raw.duration_s * r.record_hz).ceil() * raw.vehicles.len().max(1) as f64;
+        if !samples.is_finite() || samples > MAX_RECORDED_SAMPLES {
+            return Err(c.invalid(
+                "duration_s",
+                compact(raw.duration_s),
+                format!(
+                    "with rates.record_hz = {} and {} vehicles a run would record {} vehicle \
+                     states; at most {MAX_RECORDED_SAMPLES:e} (about 1 GB) are kept: shorten the \
+                     run or lower rates.record_hz",
+                    r.record_hz,
+                    raw.vehicles.len(),
+                    compact(samples)
+                ),
+            ));
+        }
         let formation = c.formation("formation", &raw.formation)?;
         let narrow = c.formation("narrow_formation", &raw.narrow_formation)?;
         let leaders = raw
@@ -511,7 +576,16 @@ impl Scenario {
                         .collect::<Vec<_>>(),
                 ),
             };
-            obstacles.push(built.map_err(|e| c.invalid(field, format!("{o:?}"), e.to_string()))?);
+            let built = built.map_err(|e| c.invalid(&field, format!("{o:?}"), e.to_string()))?;
+            let (lo, hi) = built.bounds();
+            if !(within_working_range(lo) && within_working_range(hi)) {
+                return Err(c.invalid(
+                    field,
+                    format!("{o:?}"),
+                    format!("reaches beyond the working range (every coordinate within ±{MAX_COORDINATE_M:e} m)"),
+                ));
+            }
+            obstacles.push(built);
         }
 
         let goal = c.finite_point("goal", raw.goal)?;
@@ -522,14 +596,12 @@ impl Scenario {
             .position(|v| v.role == RawRole::Leader)
             .unwrap_or(0);
         let leader_start = match raw.vehicles[leader_raw].start {
-            Some((x, y, h)) if x.is_finite() && y.is_finite() && h.is_finite() => {
-                Pose::new(DVec2::new(x, y), deg(h))
-            }
+            Some((x, y, h)) if valid_start(x, y, h) => Pose::new(DVec2::new(x, y), deg(h)),
             Some(s) => {
                 return Err(c.invalid(
                     format!("vehicles[{leader_raw}].start"),
-                    format!("{s:?}"),
-                    "must be finite",
+                    format!("({}, {}, {})", compact(s.0), compact(s.1), compact(s.2)),
+                    START_RANGE,
                 ));
             }
             None => {
@@ -555,14 +627,12 @@ impl Scenario {
         {
             let slot = vehicles.len() - 1;
             let start = match v.start {
-                Some((x, y, h)) if x.is_finite() && y.is_finite() && h.is_finite() => {
-                    Pose::new(DVec2::new(x, y), deg(h))
-                }
+                Some((x, y, h)) if valid_start(x, y, h) => Pose::new(DVec2::new(x, y), deg(h)),
                 Some(s) => {
                     return Err(c.invalid(
                         format!("vehicles[{i}].start"),
-                        format!("{s:?}"),
-                        "must be finite",
+                        format!("({}, {}, {})", compact(s.0), compact(s.1), compact(s.2)),
+                        START_RANGE,
                     ));
                 }
                 None => virtual_target(&leader_start, &formation.slots()[slot]),
@@ -676,7 +746,26 @@ impl Scenario {
                 clutter_probability: s.clutter_probability,
             },
         };
-        Sonar::new(sonar).map_err(|e| c.invalid("sonar", format!("{s:?}"), e.to_string()))?;
+        Sonar::new(sonar).map_err(|e| {
+            // The field and value as the file has them (degrees, `range`).
+            let (field, value) = match &e {
+                SonarError::Opening { .. } => ("opening_deg", s.opening_deg.to_string()),
+                SonarError::Count { field, value, .. } => (*field, value.to_string()),
+                SonarError::Distance { .. } => ("range", s.range.to_string()),
+                SonarError::Noise { field, value, .. } => {
+                    (field.trim_start_matches("noise."), value.to_string())
+                }
+            };
+            let reason = match &e {
+                SonarError::Opening { .. } => "must be in (0, 360] degrees".to_string(),
+                SonarError::Count { max, .. } => format!("must be a whole number from 1 to {max}"),
+                SonarError::Distance { .. } => {
+                    format!("must be a positive distance of at most {MAX_RANGE_M} m")
+                }
+                SonarError::Noise { expected, .. } => format!("must be {expected}"),
+            };
+            c.invalid(format!("sonar.{field}"), value, reason)
+        })?;
         let p = raw.perception;
         let perception = PerceptionConfig {
             link_distance: p.link_distance,
@@ -737,9 +826,17 @@ impl Scenario {
             use shoal_behavior::BehaviorError as B;
             use shoal_behavior::planner::PlannerError as P;
             match &e {
-                B::Parameter { field, value, .. }
-                | B::Planner(P::Weight { field, value } | P::Distance { field, value }) => {
-                    c.invalid(format!("behavior.{field}"), value, e.to_string())
+                B::Parameter {
+                    field,
+                    value,
+                    expected,
+                } => c.invalid(
+                    format!("behavior.{field}"),
+                    compact(*value),
+                    format!("must be {expected}"),
+                ),
+                B::Planner(P::Weight { field, value } | P::Distance { field, value }) => {
+                    c.invalid(format!("behavior.{field}"), compact(*value), e.to_string())
                 }
                 _ => c.invalid("behavior", format!("{b:?}"), e.to_string()),
             }
@@ -765,6 +862,27 @@ impl Scenario {
             },
         };
 
+        // Currents beyond the strongest tidal streams are refused: the vehicle cannot make way
+        // against them, and far beyond (20 m/s) the hull model's integration diverges.
+        let speeds: &[(&str, f64)] = match &raw.current {
+            RawCurrent::None => &[],
+            RawCurrent::Constant { speed, .. } => &[("current.speed", *speed)],
+            RawCurrent::GaussMarkov {
+                speed, speed_max, ..
+            } => &[("current.speed", *speed), ("current.speed_max", *speed_max)],
+        };
+        for &(field, speed) in speeds {
+            if !speed.is_finite() || speed.abs() > MAX_CURRENT_MPS {
+                return Err(c.invalid(
+                    field,
+                    compact(speed),
+                    format!(
+                        "must be at most {MAX_CURRENT_MPS} m/s (the strongest tidal streams; the \
+                         REMUS 100 makes 2.5 m/s)"
+                    ),
+                ));
+            }
+        }
         let current = match raw.current {
             RawCurrent::None => match generated_current {
                 Some(g) => Current::constant(g.speed_mps, g.direction),

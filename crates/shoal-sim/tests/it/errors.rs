@@ -101,7 +101,7 @@ fn other_inconsistencies_are_named() {
                 "goal: (100.0, 0.0),",
                 "goal: (100.0, 0.0),\n    sonar: (sectors: 0),",
             ),
-            "sonar",
+            "sonar.sectors",
         ),
         (
             GOOD.replace(
@@ -128,4 +128,110 @@ fn a_missing_file_is_an_io_error() {
     let e = Scenario::load(std::path::Path::new("/no/such/file.ron")).unwrap_err();
     assert!(matches!(e, ScenarioError::Io { .. }));
     assert!(e.to_string().starts_with("/no/such/file.ron"), "{e}");
+}
+
+/// Hostile values of well-typed fields: each is refused by validation, naming the field as the
+/// file has it, before anything is sized by it (they used to panic, abort on an allocation of
+/// gigabytes, run out of memory, or run on with an exploding state).
+#[test]
+fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
+    let with = |extra: &str| {
+        GOOD.replace(
+            "goal: (100.0, 0.0),",
+            &format!("goal: (100.0, 0.0),\n    {extra}"),
+        )
+    };
+    let cases = [
+        (with("sonar: (sectors: 9223372036854775808),"), "sonar.sectors", "1 to 1024"),
+        (with("sonar: (sectors: 1000000000),"), "sonar.sectors", "1 to 1024"),
+        (with("sonar: (beams_per_sector: 1000000000),"), "sonar.beams_per_sector", "1 to 64"),
+        (with("sonar: (range: 1e9),"), "sonar.range", "at most 100000 m"),
+        (with("sonar: (opening_deg: 400.0),"), "sonar.opening_deg", "(0, 360]"),
+        (
+            GOOD.replace(
+                "narrow_formation: Single,",
+                "narrow_formation: Inline(spacing: 10.0, followers: 18446744073709551615),",
+            ),
+            "narrow_formation.followers",
+            "at most 1000",
+        ),
+        (
+            GOOD.replace(
+                "narrow_formation: Single,",
+                "narrow_formation: Inline(spacing: 10.0, followers: 4294967296),",
+            ),
+            "narrow_formation.followers",
+            "at most 1000",
+        ),
+        (
+            with("behavior: (separation_horizon_s: 1e308),"),
+            "behavior.separation_horizon_s",
+            "at most 1e6",
+        ),
+        (
+            with("behavior: (separation_horizon_s: 1000.0),"),
+            "behavior.separation_horizon_s",
+            "at most 300 s",
+        ),
+        (with("current: Constant(speed: 1e308, direction_deg: 90.0),"), "current.speed", "5 m/s"),
+        (with("current: Constant(speed: 20.0, direction_deg: 90.0),"), "current.speed", "5 m/s"),
+        (GOOD.replace("duration_s: 10.0", "duration_s: 1e308"), "duration_s", "at most 8e6"),
+        (GOOD.replace("duration_s: 10.0", "duration_s: 1e7"), "duration_s", "at most 8e6"),
+        (GOOD.replace("goal: (100.0, 0.0)", "goal: (1e308, 0.0)"), "goal", "±1e7 m"),
+        (
+            GOOD.replace("start: Some((0.0, 0.0, 0.0))", "start: Some((-1e308, -1e308, 0.0))"),
+            "vehicles[0].start",
+            "±1e7 m",
+        ),
+        (
+            GOOD.replace("start: Some((0.0, 0.0, 0.0))", "start: Some((0.0, 0.0, 1e300))"),
+            "vehicles[0].start",
+            "3600 degrees",
+        ),
+        (
+            GOOD.replace(
+                "Circle(center: (50.0, 20.0), radius: 5.0)",
+                "Circle(center: (50.0, 1.4e154), radius: 1.4e154)",
+            ),
+            "world.obstacles[0]",
+            "working range",
+        ),
+        (
+            GOOD.replace(
+                "Circle(center: (50.0, 20.0), radius: 5.0)",
+                "Rect(center: (50.0, 20.0), size: (1e308, 1.0))",
+            ),
+            "world.obstacles[0]",
+            "working range",
+        ),
+        (
+            with("world: (field: Some((count: 10, min: (-1e308, -1e308), max: (1e308, 1e308), radius: (1.0, 2.0)))),")
+                .replace("    world: (obstacles: [Circle(center: (50.0, 20.0), radius: 5.0)]),\n", ""),
+            "world.field.min",
+            "±1e7 m",
+        ),
+    ];
+    for (text, field, reason) in cases {
+        match Scenario::from_ron(&text, "bad.ron") {
+            Err(ScenarioError::Invalid {
+                field: f,
+                reason: r,
+                value,
+                ..
+            }) => {
+                assert_eq!(f, field, "{text}");
+                assert!(r.contains(reason), "{field}: {r}");
+                let longest_number = value
+                    .split(|c: char| !c.is_ascii_digit())
+                    .map(str::len)
+                    .max()
+                    .unwrap_or(0);
+                assert!(
+                    longest_number <= 20,
+                    "{field}: the value is shown compactly: {value}"
+                );
+            }
+            other => panic!("{field}: {other:?}\n{text}"),
+        }
+    }
 }

@@ -184,3 +184,52 @@ fn followers_that_never_hear_the_leader_still_avoid_and_make_for_the_goal() {
         assert_eq!(m.outcome, "reached", "{scene}: {}", m.outcome_detail);
     }
 }
+
+/// A state that stops being a number, or grows beyond what any vehicle does, ends the run with
+/// its own outcome naming the vehicle, the quantity and when, and the run is not a success. A
+/// current is bounded by validation (5 m/s); one set past it through the API makes the hull
+/// model's integration diverge within a step.
+#[test]
+fn a_diverging_state_ends_the_run_as_a_numerical_failure() {
+    let text = "(
+    name: \"diverge\",
+    duration_s: 60.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+)";
+    for speed in [20.0, 1e308] {
+        let mut scenario = Scenario::from_ron(text, "diverge").unwrap();
+        scenario.current = shoal_vehicle::Current::constant(speed, 1.5).unwrap();
+        let recording = run(&scenario, proposed_pilots(&scenario).unwrap()).unwrap();
+        let m = Metrics::new(&scenario, "proposed", &recording, None);
+        assert_eq!(m.outcome, "numerical_failure", "{}", m.outcome_detail);
+        assert!(
+            m.outcome_detail.contains("vehicle 0"),
+            "{}",
+            m.outcome_detail
+        );
+        assert!(m.sim_time_s < 1.0, "{}", m.sim_time_s);
+    }
+}
+
+/// The recording ends with the state at the outcome, on the recording rate or not: a
+/// collision between two recorded ticks is the last frame.
+#[test]
+fn the_last_frame_is_the_state_at_the_outcome() {
+    let text = "(
+    name: \"wall\",
+    duration_s: 120.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+    rates: (record_hz: 0.5),
+    trapped_after_s: 600.0,
+    sonar: (range: 5.0),
+    world: (obstacles: [Rect(center: (30.0, 0.0), size: (1.0, 200.0))]),
+)";
+    let (_, recording, m) = run_text(text, &[]);
+    let last = recording.frames.last().expect("frames");
+    assert_eq!(last.time_s, m.sim_time_s, "{}", m.outcome_detail);
+    assert_ne!(m.outcome, "reached", "{}", m.outcome_detail);
+}
