@@ -286,6 +286,9 @@ pub struct Simulation<'s> {
     /// [`probe_points`], at the latest observed tick, by id: the clearance in the samples and
     /// the obstacle contact check both read it.
     nearest: Vec<[Option<(usize, f64)>; 3]>,
+    /// Every vehicle's probe points at the previous observed tick: contact is checked along
+    /// the way from there (see [`swept_contact`]).
+    probes_before: Vec<[DVec2; 3]>,
     step: u64,
     max_steps: u64,
     hull_length: f64,
@@ -372,6 +375,7 @@ impl<'s> Simulation<'s> {
             positions_buf: Vec::with_capacity(agents.len()),
             hulls: Vec::with_capacity(agents.len()),
             nearest: Vec::with_capacity(agents.len()),
+            probes_before: Vec::with_capacity(agents.len()),
             step: 0,
             max_steps: (scenario.duration_s / dt).ceil() as u64,
             hull_length: hull.length,
@@ -555,12 +559,22 @@ impl<'s> Simulation<'s> {
                 self.hull_length,
                 self.hull_radius,
             );
-            let nearest = agent.near.nearest_each(
-                &self.scenario.world,
-                &probe_points(&hull),
-                reach,
-                self.hull_length,
-            );
+            let probes = probe_points(&hull);
+            let mut nearest =
+                agent
+                    .near
+                    .nearest_each(&self.scenario.world, &probes, reach, self.hull_length);
+            if let Some(before) = self.probes_before.get(i)
+                && let Some(contact) =
+                    swept_contact(&self.scenario.world, before, &probes, self.hull_radius)
+            {
+                nearest = contact;
+            }
+            if let Some(before) = self.probes_before.get_mut(i) {
+                *before = probes;
+            } else {
+                self.probes_before.push(probes);
+            }
             let clearance = nearest
                 .iter()
                 .flatten()
@@ -687,6 +701,41 @@ fn probe_points(hull: &VehicleHull) -> [DVec2; 3] {
     [hull.stern, (hull.stern + hull.bow) * 0.5, hull.bow]
 }
 
+/// The longest step, in hull radii, checked along its way (see [`swept_contact`]).
+const MAX_SWEPT_RADII: f64 = 1000.0;
+
+/// Contact on the way from one tick's probe points to the next: a hull that moves farther
+/// than its width in a step could otherwise pass through a thin wall between two checks. The
+/// probe points are taken at steps of at most the width (twice the radius) along the straight
+/// way between (a wall the way crosses then lies within the radius of one of them), and the
+/// first that touches an obstacle is returned as the tick's nearest obstacles. Steps of a
+/// normal run (2.5 m/s at 20 Hz: 12.5 cm) are shorter than the width and cost nothing.
+fn swept_contact(
+    world: &World,
+    before: &[DVec2; 3],
+    after: &[DVec2; 3],
+    radius: f64,
+) -> Option<[Option<(usize, f64)>; 3]> {
+    let moved = before
+        .iter()
+        .zip(after)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    // A jump of more than a thousand radii is no motion but a diverged state, which the
+    // outcome check names next.
+    let width = 2.0 * radius;
+    if moved.is_nan() || moved <= width || moved > MAX_SWEPT_RADII * radius {
+        return None;
+    }
+    let n = (moved / width).ceil() as usize;
+    (1..n).find_map(|k| {
+        let f = k as f64 / n as f64;
+        let touched: [Option<(usize, f64)>; 3] =
+            std::array::from_fn(|j| world.nearest(before[j].lerp(after[j], f), radius));
+        touched.iter().any(Option::is_some).then_some(touched)
+    })
+}
+
 /// The obstacles within a margin of a vehicle's ground-truth query box, gathered once and reused
 /// while the vehicle stays within the margin of where they were gathered: one broad-phase query
 /// every few seconds instead of one per dynamics step.
@@ -767,4 +816,74 @@ fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
         .min(point_segment(b, c, d))
         .min(point_segment(c, a, b))
         .min(point_segment(d, a, b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use shoal_geom::Obstacle;
+
+    /// A hull beside a 5 cm wall, carried 0.5 m across it in one step (sideways, as a strong
+    /// current does): the probe points before and after both keep clear of the wall, the way
+    /// between them does not.
+    #[test]
+    fn a_step_across_a_thin_wall_is_a_contact() {
+        let world = World::new(vec![
+            Obstacle::rect(DVec2::new(0.0, 30.0), DVec2::new(200.0, 0.025), 0.0).unwrap(),
+        ]);
+        let radius = 0.095;
+        let probes = |y: f64| [-0.8, 0.0, 0.8].map(|x| DVec2::new(x, y));
+        let (before, after) = (probes(29.75), probes(30.25));
+        for p in before.iter().chain(&after) {
+            assert!(world.nearest(*p, radius).is_none(), "{p:?} touches already");
+        }
+        let contact = swept_contact(&world, &before, &after, radius).expect("a contact");
+        assert!(
+            contact
+                .iter()
+                .flatten()
+                .all(|&(id, d)| id == 0 && d <= radius)
+        );
+        // Along the wall, or a step shorter than the width: nothing to find, nothing checked.
+        assert_eq!(
+            swept_contact(&world, &probes(29.0), &probes(29.5), radius),
+            None
+        );
+        assert_eq!(
+            swept_contact(&world, &probes(29.75), &probes(29.8), radius),
+            None
+        );
+        // A diverged state's jump is left to the numerical check.
+        assert_eq!(
+            swept_contact(&world, &probes(0.0), &probes(1e6), radius),
+            None
+        );
+    }
+
+    #[test]
+    fn a_state_beyond_any_vehicle_is_diverged() {
+        let sample = |u: f64, x: f64| VehicleSample {
+            id: 0,
+            role: Role::Leader,
+            pose: Pose::new(DVec2::new(x, 0.0), 0.0),
+            nu: BodyVelocity { u, v: 0.0, r: 0.0 },
+            behavior: BehaviorKind::MoveToGoal,
+            status: PilotStatus::Underway,
+            formation: None,
+            setpoint: Command {
+                speed: 1.0,
+                heading: 0.0,
+            },
+            clearance_m: 10.0,
+            decide_ns: 0,
+        };
+        assert_eq!(diverged(&sample(1.5, 100.0)), None);
+        assert_eq!(diverged(&sample(f64::NAN, 100.0)).map(|d| d.0), Some("u"));
+        assert_eq!(diverged(&sample(1e3, 100.0)).map(|d| d.0), Some("u"));
+        assert_eq!(
+            diverged(&sample(1.5, f64::INFINITY)).map(|d| d.0),
+            Some("x")
+        );
+        assert_eq!(diverged(&sample(1.5, 1e110)).map(|d| d.0), Some("x"));
+    }
 }

@@ -31,6 +31,14 @@ pub const MAX_VEHICLES: usize = 1000;
 /// The most vehicle states a run records (duration × record rate × vehicles): each takes
 /// about 130 bytes in memory.
 pub const MAX_RECORDED_SAMPLES: f64 = 8e6;
+/// The slowest dynamics rate, Hz: at 10 Hz the fastest vehicle (2.5 m/s through a 5 m/s
+/// current) moves 0.75 m a step, less than its hull's length, and contact is also checked along
+/// each step's way.
+pub const MIN_DYNAMICS_HZ: f64 = 10.0;
+/// The fastest dynamics rate, Hz.
+pub const MAX_DYNAMICS_HZ: f64 = 1000.0;
+/// The most dynamics steps a run takes (duration × dynamics rate).
+pub const MAX_STEPS: f64 = 1e8;
 /// The strongest current a scenario may give, m/s.
 pub const MAX_CURRENT_MPS: f64 = 5.0;
 /// Every coordinate of the world (starts, goal, obstacles, boxes) lies within this of the
@@ -487,6 +495,29 @@ impl Scenario {
         c.positive("trapped_after_s", raw.trapped_after_s)?;
         let r = raw.rates;
         let dynamics_hz = c.positive("rates.dynamics_hz", r.dynamics_hz)?;
+        if !(MIN_DYNAMICS_HZ..=MAX_DYNAMICS_HZ).contains(&dynamics_hz) {
+            return Err(c.invalid(
+                "rates.dynamics_hz",
+                compact(dynamics_hz),
+                format!(
+                    "must be from {MIN_DYNAMICS_HZ} to {MAX_DYNAMICS_HZ} Hz: slower, the \
+                     autopilot and the hull model are integrated too coarsely; faster, a run \
+                     takes too many steps"
+                ),
+            ));
+        }
+        let steps = (raw.duration_s * dynamics_hz).ceil();
+        if !steps.is_finite() || steps > MAX_STEPS {
+            return Err(c.invalid(
+                "duration_s",
+                compact(raw.duration_s),
+                format!(
+                    "with rates.dynamics_hz = {dynamics_hz} a run would take {} steps; at most \
+                     {MAX_STEPS:e}",
+                    compact(steps)
+                ),
+            ));
+        }
         let dt = TimeStep::new(1.0 / dynamics_hz)
             .map_err(|e| c.invalid("rates.dynamics_hz", r.dynamics_hz, e.to_string()))?;
         let steps_per_decision = c.steps("rates.decision_hz", dynamics_hz, r.decision_hz)?;

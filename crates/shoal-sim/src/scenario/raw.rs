@@ -108,6 +108,7 @@ pub struct RawWorld {
 
 /// One obstacle.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
 pub enum RawObstacle {
     /// A cylinder.
     Circle {
@@ -196,6 +197,7 @@ pub enum RawModel {
 
 /// A formation.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
 pub enum RawFormation {
     /// No followers.
     Single,
@@ -424,6 +426,7 @@ impl Default for RawComms {
 
 /// The ocean current.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
 pub enum RawCurrent {
     /// Still water.
     #[default]

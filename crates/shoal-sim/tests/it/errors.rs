@@ -33,6 +33,39 @@ fn malformed_ron_gives_line_and_column() {
     assert!(e.to_string().starts_with("bad.ron:3:"), "{e}");
 }
 
+/// Inside an obstacle, a formation or a current, an unknown field (a misspelt
+/// `rotation_deg` left the rectangle unrotated) is an error naming it and its line.
+#[test]
+fn unknown_fields_inside_variants_are_named() {
+    let cases = [
+        GOOD.replace(
+            "Circle(center: (50.0, 20.0), radius: 5.0)",
+            "Rect(center: (50.0, 20.0),\n size: (4.0, 4.0), rotation: 45.0)",
+        ),
+        GOOD.replace(
+            "Circle(center: (50.0, 20.0), radius: 5.0)",
+            "Circle(center: (50.0, 20.0),\n radius: 5.0, height: 3.0)",
+        ),
+        GOOD.replace(
+            "narrow_formation: Single,",
+            "narrow_formation: Single,\n    current: Constant(speed: 1.0, gust: 2.0),",
+        ),
+        GOOD.replace(
+            "narrow_formation: Single,",
+            "narrow_formation: Inline(spacing: 10.0,\n followers: 0, gap: 3.0),",
+        ),
+    ];
+    for (text, field) in cases.iter().zip(["rotation", "height", "gust", "gap"]) {
+        match error(text) {
+            ScenarioError::Parse { line, message, .. } => {
+                assert!(message.contains(field), "{message}");
+                assert!(line >= 6, "{field} on line {line}");
+            }
+            other => panic!("{field}: {other}"),
+        }
+    }
+}
+
 #[test]
 fn unknown_field_is_named() {
     let e = error(&GOOD.replace("duration_s: 10.0,", "duration_s: 10.0,\n    speeed: 2.0,"));
@@ -175,8 +208,15 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
         ),
         (with("current: Constant(speed: 1e308, direction_deg: 90.0),"), "current.speed", "5 m/s"),
         (with("current: Constant(speed: 20.0, direction_deg: 90.0),"), "current.speed", "5 m/s"),
-        (GOOD.replace("duration_s: 10.0", "duration_s: 1e308"), "duration_s", "at most 8e6"),
-        (GOOD.replace("duration_s: 10.0", "duration_s: 1e7"), "duration_s", "at most 8e6"),
+        (GOOD.replace("duration_s: 10.0", "duration_s: 1e308"), "duration_s", "steps; at most 1e8"),
+        (GOOD.replace("duration_s: 10.0", "duration_s: 1e7"), "duration_s", "steps; at most 1e8"),
+        (
+            with("rates: (record_hz: 20.0),").replace("duration_s: 10.0", "duration_s: 1e6"),
+            "duration_s",
+            "states; at most 8e6",
+        ),
+        (with("rates: (dynamics_hz: 0.001),"), "rates.dynamics_hz", "from 10 to 1000 Hz"),
+        (with("rates: (dynamics_hz: 1e9),"), "rates.dynamics_hz", "from 10 to 1000 Hz"),
         (GOOD.replace("goal: (100.0, 0.0)", "goal: (1e308, 0.0)"), "goal", "±1e7 m"),
         (
             GOOD.replace("start: Some((0.0, 0.0, 0.0))", "start: Some((-1e308, -1e308, 0.0))"),

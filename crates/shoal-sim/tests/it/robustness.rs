@@ -233,3 +233,49 @@ fn the_last_frame_is_the_state_at_the_outcome() {
     assert_eq!(last.time_s, m.sim_time_s, "{}", m.outcome_detail);
     assert_ne!(m.outcome, "reached", "{}", m.outcome_detail);
 }
+
+/// A wall 5 cm thin is never passed through, at any allowed dynamics rate, when a 5 m/s
+/// current carries the vehicle onto it at up to 0.5 m a step (the step across a wall between
+/// two checks is tested in `sim.rs`). Rates outside the allowed range, where the integration is
+/// too coarse (2 Hz used to let a vehicle through a 5 cm wall), are refused.
+#[test]
+fn a_thin_wall_stops_a_vehicle_at_every_allowed_rate() {
+    for hz in [10.0, 20.0, 50.0, 100.0, 1000.0] {
+        let text = format!(
+            "(
+    name: \"thin\",
+    duration_s: 30.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+    rates: (dynamics_hz: {hz}),
+    current: Constant(speed: 5.0, direction_deg: 90.0),
+    world: (obstacles: [Rect(center: (0.0, 30.0), size: (400.0, 0.05))]),
+)"
+        );
+        let (_, recording, m) = run_text(&text, &[]);
+        assert_eq!(m.outcome, "collision", "{hz} Hz: {}", m.outcome_detail);
+        assert!(
+            m.outcome_detail.contains("obstacle 0"),
+            "{}",
+            m.outcome_detail
+        );
+        let y = recording.frames.last().unwrap().vehicles[0].pose.position.y;
+        assert!(
+            y < 30.0,
+            "{hz} Hz: the vehicle is at y = {y:.3} m, past the wall"
+        );
+    }
+    for hz in [2.0, 5.0, 2000.0] {
+        let text = format!(
+            "(name: \"rate\", duration_s: 10.0, vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))], \
+             formation: Single, narrow_formation: Single, goal: (100.0, 0.0), rates: (dynamics_hz: {hz}))"
+        );
+        match Scenario::from_ron(&text, "rate") {
+            Err(shoal_sim::ScenarioError::Invalid { field, .. }) => {
+                assert_eq!(field, "rates.dynamics_hz")
+            }
+            other => panic!("{hz} Hz: {other:?}"),
+        }
+    }
+}
