@@ -9,7 +9,7 @@ use std::sync::Arc;
 use shoal_behavior::{
     BehaviorKind, BehaviorParams, Command, Decision, FollowerSetup, LeaderBroadcast, LeaderSetup,
     MemberState, Message, MessageBody, Neighbour, Observation, ObstacleView, Pilot, PilotStatus,
-    keep_apart, most_open,
+    SeparationLimits, keep_apart, most_open,
 };
 use shoal_formation::{Formation, virtual_target};
 use shoal_geom::{DVec2, Pose, heading_of, heading_vector};
@@ -290,7 +290,10 @@ impl SplitPilot {
             self.detour,
             &self.neighbours,
             self.view.points(),
-            &self.params.separation_limits(floor),
+            &SeparationLimits {
+                current: observation.current,
+                ..self.params.separation_limits(floor)
+            },
         );
         self.detour = (command != choice.command).then_some(command);
         Decision {

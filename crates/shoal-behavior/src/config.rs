@@ -2,6 +2,7 @@
 //! typical values and validation.
 
 use shoal_formation::FormationError;
+use shoal_geom::DVec2;
 use shoal_planner::{PlannerError, SectorPlannerConfig};
 
 use crate::separation::SeparationLimits;
@@ -254,6 +255,7 @@ impl BehaviorParams {
             horizon_s: self.separation_horizon_s,
             clearance: self.corridor_half_width(),
             clear_ahead: self.follower_avoid_range,
+            current: DVec2::ZERO,
         }
     }
 

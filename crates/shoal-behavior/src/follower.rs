@@ -48,6 +48,8 @@ pub struct FollowerPilot {
     roster: Roster,
     others: Vec<DVec2>,
     neighbours: Vec<Neighbour>,
+    /// The current its navigation estimated at this decision (see [`Observation::current`]).
+    current: DVec2,
     /// The command keeping apart put in place of the behaviour's at the last decision, if any.
     detour: Option<Command>,
     leader: Option<(f64, LeaderBroadcast)>,
@@ -86,6 +88,7 @@ impl FollowerPilot {
             roster: Roster::default(),
             others: Vec::new(),
             neighbours: Vec::new(),
+            current: DVec2::ZERO,
             detour: None,
             leader: None,
             seen_seq: None,
@@ -181,7 +184,8 @@ impl FollowerPilot {
         status: PilotStatus,
         floor: f64,
     ) -> Command {
-        let limits = self.params.separation_limits(floor);
+        let mut limits = self.params.separation_limits(floor);
+        limits.current = self.current;
         let mut separated = keep_apart(
             pose,
             speed,
@@ -360,6 +364,7 @@ impl FollowerPilot {
                 max_range,
                 side: self.avoid_side.recent(now),
                 trapped_turn: self.avoid_side.trapped_turn(now),
+                current: self.current,
             };
             let steered = steer(
                 &mut self.planner,
@@ -409,6 +414,7 @@ impl Pilot for FollowerPilot {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
         let now = observation.time_s;
         let pose = observation.pose;
+        self.current = observation.current;
         for message in observation.inbox {
             self.absorb(message);
         }
@@ -497,7 +503,8 @@ impl Pilot for FollowerPilot {
         );
 
         // Turn checks from this pose, gathered once when first needed (rule c, avoidance).
-        let turn_limits = self.params.separation_limits(self.params.min_speed);
+        let mut turn_limits = self.params.separation_limits(self.params.min_speed);
+        turn_limits.current = self.current;
         let mut turns: Option<TurnCheck> = None;
         let kind = Some(formation.kind());
         if broadcast.arrived && rho <= self.params.arrival_radius {
@@ -654,6 +661,7 @@ impl Pilot for FollowerPilot {
                 max_range,
                 side: self.avoid_side.recent(now),
                 trapped_turn: self.avoid_side.trapped_turn(now),
+                current: self.current,
             };
             let steered = steer(
                 &mut self.planner,

@@ -427,6 +427,7 @@ impl Pilot for LeaderPilot {
             // is, as in the paper.
             let mut limits = self.params.separation_limits(self.params.min_speed);
             limits.clearance = half_width;
+            limits.current = observation.current;
             let mut turns: Option<TurnCheck> = None;
             let mut turn_clear = |view: &ObstacleView, heading: f64| {
                 turns
@@ -491,6 +492,7 @@ impl Pilot for LeaderPilot {
                     max_range,
                     side: self.avoid_side.recent(now),
                     trapped_turn: self.avoid_side.trapped_turn(now),
+                    current: observation.current,
                 };
                 let steered = steer(
                     &mut self.planner,

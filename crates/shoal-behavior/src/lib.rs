@@ -32,7 +32,7 @@ pub use separation::{
 pub use view::{ObstacleView, VEHICLE_MASK_RADIUS};
 
 use shoal_formation::FormationKind;
-use shoal_geom::{Hull, Pose, Scan};
+use shoal_geom::{DVec2, Hull, Pose, Scan};
 
 /// Everything a pilot may know at a decision tick.
 #[derive(Debug, Clone, Copy)]
@@ -48,6 +48,10 @@ pub struct Observation<'a> {
     /// the heading itself in still water. What "hold the course" holds, since every commanded
     /// direction is steered as a course over ground.
     pub course: f64,
+    /// The water's velocity over ground, world frame, m/s, as the vehicle's navigation
+    /// estimates it (a DVL's water track against its bottom track); zero in still water. Pilots
+    /// predict their tracks drifting with it.
+    pub current: DVec2,
     /// The latest sonar ping.
     pub scan: &'a Scan,
     /// The perceived obstacles (the vehicle's hull memory); may include other vehicles, which

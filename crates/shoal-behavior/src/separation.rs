@@ -74,6 +74,12 @@ pub struct SeparationLimits {
     /// How far ahead the corridor along a new heading must be clear, m (the follower's
     /// avoidance threshold).
     pub clear_ahead: f64,
+    /// The water's velocity over ground, world frame, m/s, as the vehicle's navigation
+    /// estimates it (zero in still water): every predicted track drifts with it, the vehicle's
+    /// own and its neighbours', so a turn beside a wall in a cross current is judged where the
+    /// current carries the vehicle, and keeping apart is judged as before (the same water
+    /// carries everyone).
+    pub current: DVec2,
 }
 
 impl SeparationLimits {
@@ -99,7 +105,7 @@ impl SeparationLimits {
     /// How far from the vehicle [`keep_apart`] looks for obstacle points when it sails at
     /// `speed`, m: as far as the vehicle could get within the horizon, plus the clearance.
     pub fn obstacle_reach(&self, speed: f64) -> f64 {
-        self.max_speed.max(speed) * self.horizon_s + self.clearance
+        (self.max_speed.max(speed) + self.current.length()) * self.horizon_s + self.clearance
     }
 }
 
@@ -520,6 +526,7 @@ impl<'a> Prediction<'a> {
         };
         let mut speed = self.speed;
         let mut travelled = 0.0;
+        let drift = self.limits.current * dt;
         self.track.clear();
         for done in 1..=self.steps {
             // `max` also turns a NaN from a non-finite command into "no turn".
@@ -533,7 +540,7 @@ impl<'a> Prediction<'a> {
             let max_decel = self.limits.max_deceleration(speed) * dt;
             let change = (command.speed - speed).clamp(-max_decel, max_accel);
             speed += change;
-            let step = dir * (speed * dt);
+            let step = dir * (speed * dt) + drift;
             position += step;
             self.track.push(position);
             if distance.is_finite() {
@@ -606,7 +613,7 @@ impl<'a> Prediction<'a> {
             let skip = ((gap - spacing - 1e-6) / closing).floor().max(0.0) as usize;
             let skip = skip.saturating_sub(1);
             for (k, &position) in self.track.iter().enumerate().take(watched).skip(skip) {
-                let other = n.position + n.velocity * ((k + 1) as f64 * dt);
+                let other = n.position + (n.velocity + self.limits.current) * ((k + 1) as f64 * dt);
                 let d2 = position.distance_squared(other);
                 if d2 < spacing * spacing {
                     // Squared, so that passing deep inside counts for more than lingering at
@@ -632,7 +639,7 @@ impl<'a> Prediction<'a> {
         let mut nearest = f64::INFINITY;
         for n in self.neighbours {
             for (k, &position) in self.track.iter().enumerate() {
-                let other = n.position + n.velocity * ((k + 1) as f64 * dt);
+                let other = n.position + (n.velocity + self.limits.current) * ((k + 1) as f64 * dt);
                 nearest = nearest.min(position.distance_squared(other));
             }
         }
@@ -703,7 +710,31 @@ mod tests {
             horizon_s: 15.0,
             clearance: 11.0,
             clear_ahead: 20.0,
+            current: DVec2::ZERO,
         }
+    }
+
+    /// A wall 13 m to port, the vehicle heading along it at 1 m/s: clear in still water, and
+    /// with a current setting away from the wall; a 0.3 m/s current setting onto it carries
+    /// the track inside the 11 m clearance within the 20 m looked at.
+    #[test]
+    fn a_track_drifts_with_the_current() {
+        let wall: Vec<DVec2> = (0..=40).map(|k| DVec2::new(k as f64, 13.0)).collect();
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let ahead = Command {
+            speed: 1.0,
+            heading: 0.0,
+        };
+        let check = |current: DVec2| {
+            let limits = SeparationLimits {
+                current,
+                ..limits()
+            };
+            TurnCheck::new(&pose, 1.0, &wall, &limits).clear(ahead)
+        };
+        assert!(check(DVec2::ZERO));
+        assert!(check(DVec2::new(0.0, -0.3)));
+        assert!(!check(DVec2::new(0.0, 0.3)));
     }
 
     fn still(x: f64, y: f64) -> Neighbour {

@@ -6,7 +6,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use shoal_geom::{Pose, angle_diff, wrap_angle};
+use shoal_geom::{DVec2, Pose, angle_diff, wrap_angle};
 use shoal_planner::{LocalPlanner, PlanRequest, SectorPlanner, SectorTerms};
 
 use crate::Command;
@@ -43,6 +43,9 @@ pub(crate) struct SteerRequest {
     /// The way the vehicle turned when it was last trapped, a moment ago (+1 to port, -1 to
     /// starboard of its own heading), if it was.
     pub(crate) trapped_turn: Option<f64>,
+    /// The water's velocity over ground as the vehicle estimates it, m/s: predicted turns drift
+    /// with it.
+    pub(crate) current: DVec2,
 }
 
 /// How a vehicle steers around obstacles at one decision.
@@ -103,6 +106,7 @@ fn steer_planned(
     let turn_limits = |clearance: f64| {
         let mut limits = params.separation_limits(params.min_speed);
         limits.clearance = clearance;
+        limits.current = request.current;
         limits
     };
     let full = plan(view, planner, normal, request.safety);
@@ -175,6 +179,11 @@ const SIDE_MEMORY_S: f64 = 10.0;
 /// not swing its rudder from one side to the other while it has hardly turned.
 const TRAPPED_TURN_MEMORY_S: f64 = 5.0;
 
+/// A commanded heading this far off the vehicle's own is a hard turn, rad (40 deg): the rudder
+/// is over, and a vehicle trapped just after keeps turning that way unless the other is clearly
+/// roomier (reversing the rudder costs seconds it does not have).
+const HARD_TURN: f64 = 40.0 * std::f64::consts::PI / 180.0;
+
 /// A turn the other way from the one a trapped vehicle has been making is taken only when its
 /// predicted track keeps this much farther from the obstacles, m.
 const TRAPPED_TURN_COMMIT_M: f64 = 2.0;
@@ -209,13 +218,17 @@ impl SideMemory {
     }
 
     /// Remembers, from `now`, the side of the request's goal heading that `steered` went to
-    /// (nothing for a heading on the goal heading itself), or, trapped, the way it turned.
+    /// (nothing for a heading on the goal heading itself), and the way the vehicle turns when
+    /// it is trapped or turning hard ([`HARD_TURN`]).
     pub(crate) fn note(&mut self, now: f64, request: &SteerRequest, steered: Steer) {
         match steered {
             Steer::Clear(heading) | Steer::Tight(heading) => {
                 let side = side_of(heading, request.goal_heading);
                 if side != 0.0 {
                     self.side = Some((now, side));
+                }
+                if angle_diff(heading, request.pose.heading).abs() >= HARD_TURN {
+                    self.trapped_turn = Some((now, side_of(heading, request.pose.heading)));
                 }
             }
             Steer::Trapped { heading, .. } => {
@@ -319,6 +332,7 @@ const FALLBACK_SLACK_M: f64 = 1.0;
 fn whole_track(request: &SteerRequest, view: &ObstacleView, params: &BehaviorParams) -> TurnCheck {
     let mut limits = params.separation_limits(params.min_speed);
     limits.clear_ahead = limits.max_speed.max(request.speed) * limits.horizon_s;
+    limits.current = request.current;
     TurnCheck::new(&request.pose, request.speed, view.points(), &limits)
 }
 
@@ -417,11 +431,40 @@ mod tests {
             max_range: 60.0,
             side: None,
             trapped_turn,
+            current: DVec2::ZERO,
         };
         match trapped(&[], &view, &request, &params) {
             Steer::Trapped { heading, .. } => side_of(heading, pose.heading),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// A hard turn (the rudder over) is remembered as the way the vehicle is turning, so that,
+    /// trapped a moment later, it keeps to it (a follower catching up at 2.5 m/s, trapped in
+    /// the middle of a hard turn to starboard, reversed its rudder to port and ran into the
+    /// cylinder it had been turning away from); a small correction is not.
+    #[test]
+    fn a_hard_turn_is_kept_to_when_trapped_just_after() {
+        let request = |heading_deg: f64| SteerRequest {
+            pose: Pose::new(p(0.0, 0.0), heading_deg.to_radians()),
+            speed: 2.5,
+            command_speed: 2.5,
+            goal_heading: 0.0,
+            safety: 10.0,
+            tight_safety: 10.0,
+            max_range: 60.0,
+            side: None,
+            trapped_turn: None,
+            current: DVec2::ZERO,
+        };
+        let mut memory = SideMemory::default();
+        memory.note(0.0, &request(0.0), Steer::Clear(10f64.to_radians()));
+        assert_eq!(memory.trapped_turn(0.5), None);
+        memory.note(1.0, &request(0.0), Steer::Clear((-60f64).to_radians()));
+        assert_eq!(memory.trapped_turn(1.5), Some(-1.0));
+        memory.note(2.0, &request(30.0), Steer::Tight(80f64.to_radians()));
+        assert_eq!(memory.trapped_turn(2.5), Some(1.0));
+        assert_eq!(memory.trapped_turn(2.0 + 2.0 * TRAPPED_TURN_MEMORY_S), None);
     }
 
     /// A trapped vehicle keeps turning the way it began (it used to swing its rudder from one

@@ -507,6 +507,7 @@ impl<'s> Simulation<'s> {
                 pose: state.pose,
                 speed: state.nu.u,
                 course: shoal_geom::wrap_angle(state.pose.heading + agent.autopilot.crab_angle()),
+                current: agent.current_estimator.estimate().current_in_world,
                 scan: &agent.scan,
                 hulls: agent.memory.hulls(),
                 inbox: &agent.inbox,

@@ -26,6 +26,7 @@ pub(crate) fn observe<'a>(
         pose,
         speed,
         course: pose.heading,
+        current: shoal_geom::DVec2::ZERO,
         scan,
         hulls,
         inbox,

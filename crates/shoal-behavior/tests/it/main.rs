@@ -103,6 +103,7 @@ pub(crate) fn tick(
         pose,
         speed,
         course: pose.heading,
+        current: DVec2::ZERO,
         scan: &scan,
         hulls: &hulls,
         inbox,
