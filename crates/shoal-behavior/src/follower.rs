@@ -373,7 +373,8 @@ impl FollowerPilot {
                 &request,
                 &mut self.terms,
             );
-            self.avoid_side.note(now, &request, steered);
+            self.avoid_side
+                .note(now, &request, steered, self.params.steerage_speed);
             match steered {
                 Steer::Clear(heading) | Steer::Tight(heading) => {
                     command = Command {
@@ -670,7 +671,8 @@ impl Pilot for FollowerPilot {
                 &request,
                 &mut self.terms,
             );
-            self.avoid_side.note(now, &request, steered);
+            self.avoid_side
+                .note(now, &request, steered, self.params.steerage_speed);
             match steered {
                 steered @ (Steer::Clear(heading) | Steer::Tight(heading)) => {
                     command.heading = heading;

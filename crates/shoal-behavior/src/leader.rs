@@ -501,7 +501,8 @@ impl Pilot for LeaderPilot {
                     &request,
                     &mut self.terms,
                 );
-                self.avoid_side.note(now, &request, steered);
+                self.avoid_side
+                    .note(now, &request, steered, self.params.steerage_speed);
                 match steered {
                     Steer::Clear(heading) => (
                         Command { speed, heading },

@@ -219,15 +219,24 @@ impl SideMemory {
 
     /// Remembers, from `now`, the side of the request's goal heading that `steered` went to
     /// (nothing for a heading on the goal heading itself), and the way the vehicle turns when
-    /// it is trapped or turning hard ([`HARD_TURN`]).
-    pub(crate) fn note(&mut self, now: f64, request: &SteerRequest, steered: Steer) {
+    /// it is trapped, or turning hard ([`HARD_TURN`]) with steerage (at `steerage_speed` or
+    /// more: a slower vehicle hardly turns, so reversing costs it nothing).
+    pub(crate) fn note(
+        &mut self,
+        now: f64,
+        request: &SteerRequest,
+        steered: Steer,
+        steerage_speed: f64,
+    ) {
         match steered {
             Steer::Clear(heading) | Steer::Tight(heading) => {
                 let side = side_of(heading, request.goal_heading);
                 if side != 0.0 {
                     self.side = Some((now, side));
                 }
-                if angle_diff(heading, request.pose.heading).abs() >= HARD_TURN {
+                if request.speed >= steerage_speed
+                    && angle_diff(heading, request.pose.heading).abs() >= HARD_TURN
+                {
                     self.trapped_turn = Some((now, side_of(heading, request.pose.heading)));
                 }
             }
@@ -457,14 +466,38 @@ mod tests {
             trapped_turn: None,
             current: DVec2::ZERO,
         };
+        let steerage = BehaviorParams::default().steerage_speed;
         let mut memory = SideMemory::default();
-        memory.note(0.0, &request(0.0), Steer::Clear(10f64.to_radians()));
+        memory.note(
+            0.0,
+            &request(0.0),
+            Steer::Clear(10f64.to_radians()),
+            steerage,
+        );
         assert_eq!(memory.trapped_turn(0.5), None);
-        memory.note(1.0, &request(0.0), Steer::Clear((-60f64).to_radians()));
+        memory.note(
+            1.0,
+            &request(0.0),
+            Steer::Clear((-60f64).to_radians()),
+            steerage,
+        );
         assert_eq!(memory.trapped_turn(1.5), Some(-1.0));
-        memory.note(2.0, &request(30.0), Steer::Tight(80f64.to_radians()));
+        memory.note(
+            2.0,
+            &request(30.0),
+            Steer::Tight(80f64.to_radians()),
+            steerage,
+        );
         assert_eq!(memory.trapped_turn(2.5), Some(1.0));
         assert_eq!(memory.trapped_turn(2.0 + 2.0 * TRAPPED_TURN_MEMORY_S), None);
+        // Without steerage a hard turn is no turn yet.
+        let slow = SteerRequest {
+            speed: 0.5 * steerage,
+            ..request(0.0)
+        };
+        let mut memory = SideMemory::default();
+        memory.note(0.0, &slow, Steer::Clear((-60f64).to_radians()), steerage);
+        assert_eq!(memory.trapped_turn(0.5), None);
     }
 
     /// A trapped vehicle keeps turning the way it began (it used to swing its rudder from one
