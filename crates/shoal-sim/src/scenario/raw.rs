@@ -1,7 +1,29 @@
 //! The scenario file as written: serde types mirroring the RON, with defaults for everything a
 //! user may leave out. Angles here are in degrees (`*_deg`); validation turns them into radians.
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// A count: a whole number, so that `sectors: 64.5` says so instead of a parser's
+/// "expected comma" (and `-3` that it must not be negative).
+fn whole<'de, D: Deserializer<'de>>(deserializer: D) -> Result<usize, D::Error> {
+    use serde::de::Error;
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Number {
+        Whole(u64),
+        Other(f64),
+    }
+    match Number::deserialize(deserializer)? {
+        Number::Whole(n) => usize::try_from(n)
+            .map_err(|_| D::Error::custom(format!("{n} is too large for a count"))),
+        Number::Other(x) if x < 0.0 => Err(D::Error::custom(format!(
+            "expected a whole number >= 0, got {x}"
+        ))),
+        Number::Other(x) => Err(D::Error::custom(format!(
+            "expected a whole number, got {x}"
+        ))),
+    }
+}
 
 /// A point `(x, y)` in metres.
 pub type RawPoint = (f64, f64);
@@ -139,6 +161,7 @@ pub enum RawObstacle {
 #[serde(deny_unknown_fields)]
 pub struct RawField {
     /// How many cylinders.
+    #[serde(deserialize_with = "whole")]
     pub count: usize,
     /// Lower-left corner of the box, m.
     pub min: RawPoint,
@@ -213,6 +236,7 @@ pub enum RawFormation {
         /// Spacing, m.
         spacing: f64,
         /// Followers in the column.
+        #[serde(deserialize_with = "whole")]
         followers: usize,
     },
     /// The five-vehicle wedge (paper Fig. 19 as we read it).
@@ -248,8 +272,10 @@ pub struct RawSonar {
     /// D1, m.
     pub range: f64,
     /// N sectors.
+    #[serde(deserialize_with = "whole")]
     pub sectors: usize,
     /// Beams per sector.
+    #[serde(deserialize_with = "whole")]
     pub beams_per_sector: usize,
     /// Range noise standard deviation, m.
     pub range_sigma: f64,
@@ -476,6 +502,7 @@ pub enum RawGenerator {
         seed_from_run: bool,
         /// How many sections, 1-64.
         #[serde(default = "defaults::channel_sections")]
+        #[serde(deserialize_with = "whole")]
         sections: usize,
         /// Shortest section, m.
         #[serde(default = "defaults::channel_length_min_m")]
@@ -537,6 +564,7 @@ pub enum RawGenerator {
         box_max_m: RawPoint,
         /// How many obstacles (give this or `density_per_km2`).
         #[serde(default)]
+        #[serde(deserialize_with = "whole")]
         count: usize,
         /// How many obstacles per square kilometre of the box (give this or `count`).
         #[serde(default)]
@@ -586,6 +614,7 @@ pub enum RawGenerator {
         box_max_m: RawPoint,
         /// How many obstacles (give this or `density_per_km2`).
         #[serde(default)]
+        #[serde(deserialize_with = "whole")]
         count: usize,
         /// How many obstacles per square kilometre of the box (give this or `count`).
         #[serde(default)]
@@ -616,9 +645,11 @@ pub enum RawGenerator {
         rock_radius_max_m: f64,
         /// Fewest vertices of a rock, 5-32.
         #[serde(default = "defaults::mixed_rock_vertices_min")]
+        #[serde(deserialize_with = "whole")]
         rock_vertices_min: usize,
         /// Most vertices of a rock, 5-32.
         #[serde(default = "defaults::mixed_rock_vertices_max")]
+        #[serde(deserialize_with = "whole")]
         rock_vertices_max: usize,
         /// Share of the rocks that are concave (notched); the others are convex.
         #[serde(default = "defaults::mixed_rock_concave_fraction")]

@@ -66,6 +66,28 @@ fn unknown_fields_inside_variants_are_named() {
     }
 }
 
+/// A count given as a fraction or a negative number says that a whole number is expected,
+/// where (it used to be a parser's "expected comma").
+#[test]
+fn a_count_that_is_not_a_whole_number_says_so() {
+    for (value, expected) in [
+        ("64.5", "whole number, got 64.5"),
+        ("-3", "whole number >= 0"),
+    ] {
+        let text = GOOD.replace(
+            "goal: (100.0, 0.0),",
+            &format!("goal: (100.0, 0.0),\n    sonar: (sectors: {value}),"),
+        );
+        match error(&text) {
+            ScenarioError::Parse { line, message, .. } => {
+                assert_eq!(line, 8, "{message}");
+                assert!(message.contains(expected), "{message}");
+            }
+            other => panic!("{value}: {other}"),
+        }
+    }
+}
+
 #[test]
 fn unknown_field_is_named() {
     let e = error(&GOOD.replace("duration_s: 10.0,", "duration_s: 10.0,\n    speeed: 2.0,"));
