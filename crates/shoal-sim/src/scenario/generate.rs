@@ -37,14 +37,15 @@ use super::WORLD_STREAM;
 use super::raw::{RawGeneratedCurrent, RawGenerator};
 
 /// A pursuit along a scattering generator's chain (see `scatter::pursue`) takes at most this
-/// many steps per step's length of chain, and [`PURSUIT_EXTRA_STEPS`] more, before it is given
-/// up for the chain itself.
+/// many steps for each step-length of chain, and [`PURSUIT_EXTRA_STEPS`] more, before the chain
+/// itself is taken instead.
 const PURSUIT_STEPS_PER_LENGTH: f64 = 4.0;
 /// See [`PURSUIT_STEPS_PER_LENGTH`].
 const PURSUIT_EXTRA_STEPS: usize = 10_000;
 /// The pursuit looks 1, 2, ... this many turning radii ahead along the chain, the first track
 /// that stays in the domain being kept: a longer look turns earlier, overshooting less.
 const PURSUIT_LOOKAHEADS: usize = 3;
+
 /// The most sections a channel has.
 pub const MAX_SECTIONS: usize = 64;
 /// The most obstacles a scattering generator places (whether given as a count or a density).
