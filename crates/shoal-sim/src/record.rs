@@ -219,14 +219,8 @@ impl Observer for Recorder<'_> {
             });
         }
         if tick.on_record_rate {
-            let delta = if tick.vehicles.len() >= 2 {
-                self.positions.clear();
-                self.positions
-                    .extend(tick.vehicles.iter().map(|v| v.pose.position));
-                deviation(&self.positions, self.scenario.formation_of(formation)).ok()
-            } else {
-                None
-            };
+            let delta =
+                formation_deviation(&mut self.positions, self.scenario, tick.vehicles, formation);
             if let Some(d) = delta {
                 if let Some((t0, d0)) = self.last_delta
                     && d0 >= self.scenario.recovery_threshold
@@ -271,14 +265,8 @@ impl Observer for Recorder<'_> {
             .is_some_and(|f| f.time_s == self.last_time_s);
         if self.keep_frames && !recorded && !self.last.is_empty() {
             let formation = self.last.first().and_then(|l| l.formation);
-            let delta = if self.last.len() >= 2 {
-                self.positions.clear();
-                self.positions
-                    .extend(self.last.iter().map(|v| v.pose.position));
-                deviation(&self.positions, self.scenario.formation_of(formation)).ok()
-            } else {
-                None
-            };
+            let delta =
+                formation_deviation(&mut self.positions, self.scenario, &self.last, formation);
             self.recording.frames.push(Frame {
                 time_s: self.last_time_s,
                 vehicles: self.last.clone(),
@@ -287,4 +275,20 @@ impl Observer for Recorder<'_> {
             });
         }
     }
+}
+
+/// The formation deviation δ of `vehicles` against the shape of `formation` (the scenario's
+/// shape of that kind), through the `positions` buffer; `None` for a lone vehicle.
+fn formation_deviation(
+    positions: &mut Vec<DVec2>,
+    scenario: &Scenario,
+    vehicles: &[VehicleSample],
+    formation: Option<FormationKind>,
+) -> Option<f64> {
+    if vehicles.len() < 2 {
+        return None;
+    }
+    positions.clear();
+    positions.extend(vehicles.iter().map(|v| v.pose.position));
+    deviation(positions, scenario.formation_of(formation)).ok()
 }
