@@ -1121,7 +1121,21 @@ mod scatter {
                 clearance_m: clearance(c.clearance_m, around.default_clearance_m)?,
                 turn_radius_m: match c.turn_radius_m {
                     Some(r) => margin("turn_radius_m", r)?,
-                    None => margin("turn_radius_m", around.default_turn_radius_m)?,
+                    None => {
+                        let default = around.default_turn_radius_m;
+                        if default.is_finite() && (0.0..=MAX_SIZE_M).contains(&default) {
+                            default
+                        } else {
+                            return Err(invalid(
+                                "turn_radius_m",
+                                "None",
+                                format!(
+                                    "its default (behavior.turning_radius) is {default}; give \
+                                     turn_radius_m"
+                                ),
+                            ));
+                        }
+                    }
                 },
             })
         }

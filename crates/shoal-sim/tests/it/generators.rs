@@ -758,6 +758,12 @@ fn bad_generator_parameters_are_refused_by_name() {
             "finite",
         ),
         (clutter("count: 50, radius_min_m: 0.0"), "world.generator.radius_min_m", "> 0"),
+        (clutter("count: 50, turn_radius_m: Some(-1.0)"), "world.generator.turn_radius_m", ">= 0"),
+        (
+            scenario_text(CLUTTER, 500.0, "behavior: (turning_radius: 5e5),"),
+            "world.generator.turn_radius_m",
+            "give turn_radius_m",
+        ),
         (clutter("count: 50, rect_fraction: 2.0"), "world.generator.rect_fraction", "probability"),
         (clutter("count: 50, rect_side_min_m: 5.0, rect_side_max_m: 4.0"), "world.generator.rect_side_max_m", ">="),
         (clutter("count: 50, min_gap_m: -1.0"), "world.generator.min_gap_m", ">= 0"),
