@@ -11,9 +11,15 @@ fn run_text(text: &str, overrides: &[&str]) -> (Scenario, Recording, Metrics) {
         .collect();
     let scenario =
         Scenario::from_ron_with(text, "robustness", &overrides).unwrap_or_else(|e| panic!("{e}"));
-    let recording = run(&scenario, proposed_pilots(&scenario).unwrap()).unwrap();
-    let metrics = Metrics::new(&scenario, "proposed", &recording, None);
+    let (recording, metrics) = run_scenario(&scenario);
     (scenario, recording, metrics)
+}
+
+/// The proposed method's run of `scenario`, and its metrics.
+fn run_scenario(scenario: &Scenario) -> (Recording, Metrics) {
+    let recording = run(scenario, proposed_pilots(scenario).unwrap()).unwrap();
+    let metrics = Metrics::new(scenario, "proposed", &recording, None);
+    (recording, metrics)
 }
 
 /// A straight channel `width` m wide from x = 150 to 400 m, land beyond its banks and coasts at
@@ -201,8 +207,7 @@ fn a_diverging_state_ends_the_run_as_a_numerical_failure() {
     for speed in [20.0, 1e308] {
         let mut scenario = Scenario::from_ron(text, "diverge").unwrap();
         scenario.current = shoal_vehicle::Current::constant(speed, 1.5).unwrap();
-        let recording = run(&scenario, proposed_pilots(&scenario).unwrap()).unwrap();
-        let m = Metrics::new(&scenario, "proposed", &recording, None);
+        let (_, m) = run_scenario(&scenario);
         assert_eq!(m.outcome, "numerical_failure", "{}", m.outcome_detail);
         assert!(
             m.outcome_detail.contains("vehicle 0"),
