@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use shoal_formation::{Formation, FormationKind, virtual_target};
-use shoal_geom::{DVec2, Pose, passes_between};
+use shoal_geom::{DVec2, Hull, Pose, passes_between};
 use shoal_planner::{SectorPlanner, SectorTerms};
 
 use crate::config::{BehaviorError, BehaviorParams};
@@ -22,6 +22,12 @@ use crate::{
 /// Following a boundary, the leader keeps this much beyond its corridor and half its
 /// formation's width from it, m.
 const BOUNDARY_EXTRA_M: f64 = 4.0;
+
+/// A gap is a passage the group must take or give up on only between obstacles at least this
+/// share of the narrowest passage across: between smaller ones (rocks, piles, clutter) there
+/// is a way round close by, which the route and the planner look for, and a stall there is a
+/// local minimum (the escape's), not a passage too narrow.
+const PASSAGE_FLANK_SHARE: f64 = 0.5;
 
 /// Whether the leader is still closing on its goal: the best distance so far, and when it last
 /// came down by `min_progress`.
@@ -230,15 +236,25 @@ impl LeaderPilot {
         })
     }
 
-    /// The narrowest gap between two perceived obstacles that `heading` passes between, if any.
-    fn narrowest_gap(&self, observation: &Observation<'_>, heading: f64) -> Option<f64> {
+    /// The narrowest gap between two perceived obstacles that `heading` passes between, if any,
+    /// counting only obstacles at least `min_flank` across (their bounding circles').
+    fn narrowest_gap(
+        &self,
+        observation: &Observation<'_>,
+        heading: f64,
+        min_flank: f64,
+    ) -> Option<f64> {
         let origin = observation.pose.position;
         let ids = self.view.hull_ids();
+        let across = |h: &Hull| 2.0 * h.bounding_circle().1;
         let mut narrowest: Option<f64> = None;
         for (k, &a) in ids.iter().enumerate() {
             for &b in &ids[k + 1..] {
                 let (ha, hb) = (&observation.hulls[a], &observation.hulls[b]);
-                if passes_between(origin, heading, ha, hb) {
+                if across(ha) >= min_flank
+                    && across(hb) >= min_flank
+                    && passes_between(origin, heading, ha, hb)
+                {
                     let gap = ha.gap(hb);
                     narrowest = Some(narrowest.map_or(gap, |g: f64| g.min(gap)));
                 }
@@ -277,7 +293,7 @@ impl LeaderPilot {
                             width_m: None,
                         });
                     } else {
-                        *e = Escape::new(-e.boundary_side, pose.position, rho, true);
+                        *e = Escape::new(-e.boundary_side, pose.position, e.start_goal_m, true);
                     }
                 }
             }
@@ -300,7 +316,11 @@ impl LeaderPilot {
                         .filter(|_| self.routing)
                         .or(self.avoid_side.last())
                         .map_or(-1.0, |s| -s);
-                    self.escape = Some(Escape::new(side, pose.position, rho, false));
+                    // Left when nearer the goal than the vehicle ever came before the stall (the
+                    // Bug algorithms' leave rule, measured from the hit point): leaving when
+                    // nearer than where the escape began lets it circle, if that is farther.
+                    let reference = rho.min(self.progress.best_m);
+                    self.escape = Some(Escape::new(side, pose.position, reference, false));
                 }
             }
             None => {}
@@ -465,7 +485,11 @@ impl Pilot for LeaderPilot {
             } else {
                 // A passage on the way to the goal narrower than the group can take.
                 if let Some(width_m) = self
-                    .narrowest_gap(observation, bearing)
+                    .narrowest_gap(
+                        observation,
+                        bearing,
+                        PASSAGE_FLANK_SHARE * self.narrowest_passage(),
+                    )
                     .filter(|&gap| gap < self.narrowest_passage())
                 {
                     // The sighting nearest the goal is the passage the way depends on.
@@ -547,7 +571,7 @@ impl Pilot for LeaderPilot {
                 // A gap too narrow even for the column (two posts of a fence, or the pieces of
                 // a wall seen through a noisy sonar) calls for a way round, not for the column.
                 if self
-                    .narrowest_gap(observation, command.heading)
+                    .narrowest_gap(observation, command.heading, 0.0)
                     .is_some_and(|gap| {
                         gap >= self.narrowest_passage() && gap < self.min_compressible_width
                     })

@@ -147,7 +147,8 @@ impl ObstacleView {
         &self.points
     }
 
-    /// Indices (into the hulls given to [`ObstacleView::update`]) of the hulls that are obstacles.
+    /// Indices (into the hulls given to [`ObstacleView::update`]) of the hulls that are obstacles
+    /// within the view's reach.
     pub fn hull_ids(&self) -> &[usize] {
         &self.hull_ids
     }

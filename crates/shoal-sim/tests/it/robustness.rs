@@ -85,6 +85,37 @@ fn a_channel_narrower_than_that_is_refused_before_its_mouth() {
     assert!(m.sim_time_s < 600.0, "decided at {} s", m.sim_time_s);
 }
 
+/// A fence of posts 1 m in radius, 12 m apart, 600 m long across the way to the goal: the gaps
+/// between posts are far narrower than a vehicle can take, but the fence has ends.
+fn post_fence() -> String {
+    let posts: Vec<String> = (-25..=25)
+        .map(|k| format!("Circle(center: (200.0, {}.0), radius: 1.0)", 12 * k))
+        .collect();
+    format!(
+        "(
+    name: \"post-fence\",
+    duration_s: 1500.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+    formation: Single, narrow_formation: Single,
+    goal: (400.0, 0.0),
+    world: (obstacles: [{}]),
+)",
+        posts.join(", ")
+    )
+}
+
+#[test]
+fn a_gap_between_small_obstacles_is_no_passage_to_give_up_on() {
+    // Small obstacles leave a way round near by: a stall at the fence is a local minimum, and
+    // the escape along it finds its end (before, the run ended as passage_too_narrow at 240 s).
+    // Leaving the boundary needs the vehicle nearer the goal than it came before the stall;
+    // nearer than where the escape began was not enough: it swung back and forth along the
+    // fence until the duration ran out.
+    let (s, _, m) = run_text(&post_fence(), &[]);
+    assert_eq!(m.outcome, "reached", "{}", m.outcome_detail);
+    assert!(m.min_obstacle_clearance_m >= s.behavior.obstacle_safety - 1.0);
+}
+
 #[test]
 fn a_single_vehicle_takes_a_gap_of_twice_its_safety_distance_and_a_bit() {
     let text = "(
