@@ -100,10 +100,14 @@ pub(crate) struct SummarizeArgs {
 
 /// The file as a sweep, or `None` when it is a scenario file.
 pub(crate) fn read_sweep_file(path: &Path) -> Result<Option<RawSweep>, Failure> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::input(format!("{}: cannot read: {e}", path.display())))?;
+    let text = Scenario::read_text(path).map_err(|e| Failure::input(e.to_string()))?;
     let origin = path.display().to_string();
     match RawSweep::parse(&text, &origin) {
+        Ok(_) if text.len() as u64 > shoal_sweep::MAX_FILE_BYTES => Err(Failure::input(format!(
+            "{origin}: a sweep file is at most {} bytes (1 MiB); this one has {}",
+            shoal_sweep::MAX_FILE_BYTES,
+            text.len()
+        ))),
         Ok(raw) => Ok(Some(raw)),
         Err(sweep_error) => match Scenario::parse(&text, &origin) {
             Ok(_) => Ok(None),

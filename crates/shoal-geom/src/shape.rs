@@ -37,6 +37,14 @@ pub enum ShapeError {
         /// How many distinct vertices were given.
         count: usize,
     },
+    /// More vertices than [`MAX_POLYGON_VERTICES`].
+    #[error("polygon has {count} vertices; at most {limit} are allowed")]
+    TooManyVertices {
+        /// How many were given.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// The polygon encloses no area (all vertices on a line).
     #[error("polygon has zero area (its vertices are collinear)")]
     ZeroArea,
@@ -155,6 +163,11 @@ fn is_convex_ccw(vertices: &[DVec2]) -> bool {
     })
 }
 
+/// The most vertices a polygon obstacle has: the check that its outline is simple compares
+/// every pair of edges (8 million pairs at the limit, a fraction of a second), and a coastline
+/// this detailed is finer than the sonar resolves at any range it sees it from.
+pub const MAX_POLYGON_VERTICES: usize = 4096;
+
 impl Obstacle {
     /// A cylinder of `radius` metres centred at `center`.
     pub fn circle(center: DVec2, radius: f64) -> Result<Self, ShapeError> {
@@ -203,6 +216,12 @@ impl Obstacle {
     /// A simple polygon (convex or not). Clockwise input is reversed to counter-clockwise;
     /// repeated consecutive vertices and a closing repeat of the first vertex are dropped.
     pub fn polygon(vertices: &[DVec2]) -> Result<Self, ShapeError> {
+        if vertices.len() > MAX_POLYGON_VERTICES {
+            return Err(ShapeError::TooManyVertices {
+                count: vertices.len(),
+                limit: MAX_POLYGON_VERTICES,
+            });
+        }
         for v in vertices {
             finite("vertex.x", v.x)?;
             finite("vertex.y", v.y)?;

@@ -211,6 +211,24 @@ fn bad_input_is_one_clear_message_and_a_failing_exit_code() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+#[cfg(unix)]
+#[test]
+fn an_endless_input_is_refused_at_the_size_limit() {
+    // Every command that reads a scenario or a sweep file stops at 16 MiB; before, `validate`
+    // and `sweep` read /dev/zero until memory ran out.
+    for command in ["validate", "run", "sweep"] {
+        let mut shoal = shoal();
+        shoal.args([command, "/dev/zero"]);
+        if command != "validate" {
+            shoal.arg("--out").arg(scratch(&format!("zero-{command}")));
+        }
+        let s = shoal.output().unwrap();
+        assert_eq!(s.status.code(), Some(2), "{command}");
+        let stderr = String::from_utf8_lossy(&s.stderr);
+        assert!(stderr.contains("at most 16 MiB"), "{command}: {stderr}");
+    }
+}
+
 #[test]
 fn compare_writes_tables_with_every_algorithm() {
     let out = scratch("compare");

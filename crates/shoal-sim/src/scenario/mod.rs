@@ -49,6 +49,40 @@ pub const MAX_COORDINATE_M: f64 = 1e7;
 const START_RANGE: &str =
     "must be (x, y, heading_deg) with x and y within ±1e7 m and the heading within ±3600 degrees";
 
+/// An obstacle as a message shows it: in the file's words, a polygon by its vertex count and
+/// first vertex (the whole outline may be thousands of points).
+fn obstacle_value(o: &RawObstacle) -> String {
+    match o {
+        RawObstacle::Circle { center, radius } => format!(
+            "Circle(center: ({}, {}), radius: {})",
+            compact(center.0),
+            compact(center.1),
+            compact(*radius)
+        ),
+        RawObstacle::Rect {
+            center,
+            size,
+            rotation_deg,
+        } => format!(
+            "Rect(center: ({}, {}), size: ({}, {}), rotation_deg: {})",
+            compact(center.0),
+            compact(center.1),
+            compact(size.0),
+            compact(size.1),
+            compact(*rotation_deg)
+        ),
+        RawObstacle::Polygon { vertices } => match vertices.first() {
+            Some(&(x, y)) => format!(
+                "Polygon of {} vertices from ({}, {})",
+                vertices.len(),
+                compact(x),
+                compact(y)
+            ),
+            None => "Polygon of no vertices".to_string(),
+        },
+    }
+}
+
 fn within_working_range(p: DVec2) -> bool {
     p.is_finite() && p.abs().max_element() <= MAX_COORDINATE_M
 }
@@ -340,8 +374,15 @@ impl Scenario {
         Self::from_raw_with(raw, &origin, overrides)
     }
 
-    /// Reads and parses a scenario file without validating it (at most [`MAX_FILE_BYTES`]).
+    /// Reads and parses a scenario file without validating it.
     pub fn read_raw(path: &Path) -> Result<RawScenario, ScenarioError> {
+        let text = Self::read_text(path)?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// Reads an input file's text: at most [`MAX_FILE_BYTES`] (so that a device or a huge file
+    /// is refused, not read until memory runs out), and UTF-8.
+    pub fn read_text(path: &Path) -> Result<String, ScenarioError> {
         use std::io::Read as _;
         let origin = path.display().to_string();
         let io = |source| ScenarioError::Io {
@@ -370,7 +411,7 @@ impl Scenario {
                 reason: "the file is not UTF-8 text".to_string(),
             }
         })?;
-        Self::parse(&text, &origin)
+        Ok(text)
     }
 
     /// Parses RON text into the file's types; `origin` names it in errors.
@@ -607,12 +648,12 @@ impl Scenario {
                         .collect::<Vec<_>>(),
                 ),
             };
-            let built = built.map_err(|e| c.invalid(&field, format!("{o:?}"), e.to_string()))?;
+            let built = built.map_err(|e| c.invalid(&field, obstacle_value(o), e.to_string()))?;
             let (lo, hi) = built.bounds();
             if !(within_working_range(lo) && within_working_range(hi)) {
                 return Err(c.invalid(
                     field,
-                    format!("{o:?}"),
+                    obstacle_value(o),
                     format!("reaches beyond the working range (every coordinate within ±{MAX_COORDINATE_M:e} m)"),
                 ));
             }

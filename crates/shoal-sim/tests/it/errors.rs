@@ -188,6 +188,21 @@ fn a_missing_file_is_an_io_error() {
 /// Hostile values of well-typed fields: each is refused by validation, naming the field as the
 /// file has it, before anything is sized by it (they used to panic, abort on an allocation of
 /// gigabytes, run out of memory, or run on with an exploding state).
+/// `n` points round a circle of 40 m about (50, 20), as RON tuples.
+fn many_vertices(n: usize) -> String {
+    (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            format!(
+                "({:.4}, {:.4})",
+                50.0 + 40.0 * a.cos(),
+                20.0 + 40.0 * a.sin()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 #[test]
 fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
     let with = |extra: &str| {
@@ -272,6 +287,15 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
             "world.field.min",
             "±1e7 m",
         ),
+        (
+            // A fine outline of 5 000 vertices: refused before the pairwise test of its edges.
+            GOOD.replace(
+                "Circle(center: (50.0, 20.0), radius: 5.0)",
+                &format!("Polygon(vertices: [{}])", many_vertices(5000)),
+            ),
+            "world.obstacles[0]",
+            "at most 4096",
+        ),
     ];
     for (text, field, reason) in cases {
         match Scenario::from_ron(&text, "bad.ron") {
@@ -289,7 +313,7 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
                     .max()
                     .unwrap_or(0);
                 assert!(
-                    longest_number <= 20,
+                    longest_number <= 20 && value.len() <= 200,
                     "{field}: the value is shown compactly: {value}"
                 );
             }
