@@ -103,7 +103,7 @@ pub(crate) fn simulate(
     Ok(Finished { recording, metrics })
 }
 
-/// Writes the four files of a run into `dir`.
+/// Writes the four files of a run into `dir`, as one set (see [`output::FileSet`]).
 pub(crate) fn write_run(
     dir: &Path,
     scenario: &Scenario,
@@ -111,27 +111,32 @@ pub(crate) fn write_run(
     recording: &Recording,
     metrics: &Metrics,
 ) -> Result<(), String> {
-    output::write_atomic(
-        &dir.join("trajectory.csv"),
-        &output::trajectory_csv(recording)?,
-    )?;
-    output::write_atomic(&dir.join("metrics.json"), &output::metrics_json(metrics)?)?;
+    let mut files = output::FileSet::default();
+    files.add("trajectory.csv", output::trajectory_csv(recording)?);
+    files.add("metrics.json", output::metrics_json(metrics)?);
     let scene = shoal_report::SceneOptions {
         algorithm: algorithm.to_string(),
         ..Default::default()
     };
-    output::write_atomic(
-        &dir.join("figure.svg"),
-        shoal_report::scene_svg(scenario, recording, &scene).as_bytes(),
-    )?;
+    files.add(
+        "figure.svg",
+        shoal_report::scene_svg(scenario, recording, &scene).into_bytes(),
+    );
     let dev = shoal_report::DeviationOptions {
         algorithm: algorithm.to_string(),
     };
-    output::write_atomic(
-        &dir.join("deviation.svg"),
-        shoal_report::deviation_svg(scenario, recording, &dev).as_bytes(),
-    )?;
-    Ok(())
+    files.add(
+        "deviation.svg",
+        shoal_report::deviation_svg(scenario, recording, &dev).into_bytes(),
+    );
+    files.commit(dir)
+}
+
+/// Makes sure `dir` can be written, and locks it against a second run writing into it.
+fn claim_out_dir(dir: &Path) -> Result<output::OutLock, Failure> {
+    check_out_dir(dir)?;
+    output::OutLock::acquire(dir)
+        .map_err(|e| Failure::input(format!("--out {}: {e}", dir.display())))
 }
 
 pub(crate) fn run(
@@ -149,7 +154,7 @@ pub(crate) fn run(
         .build(algorithm, &scenario)
         .map_err(Failure::input)?;
     let dir = out.unwrap_or_else(|| Path::new("runs").join(&scenario.name));
-    check_out_dir(&dir)?;
+    let _lock = claim_out_dir(&dir)?;
     let run = simulate(algorithms, &scenario, algorithm, true, timed)?;
     write_run(&dir, &scenario, algorithm, &run.recording, &run.metrics).map_err(Failure::failed)?;
     say!("{}", shoal_report::summary_table(&run.metrics));
@@ -194,7 +199,7 @@ pub(crate) fn compare(
             .map_err(Failure::input)?;
     }
     let dir = out.unwrap_or_else(|| Path::new("runs").join(&scenario.name).join("compare"));
-    check_out_dir(&dir)?;
+    let _lock = claim_out_dir(&dir)?;
     // Each run is independent and deterministic, so they can run side by side.
     let results: Vec<Result<Finished, Failure>> = std::thread::scope(|scope| {
         let handles: Vec<_> = names
@@ -216,8 +221,10 @@ pub(crate) fn compare(
     });
     let mut metrics = Vec::with_capacity(names.len());
     let mut runs = Vec::with_capacity(names.len());
-    for (algorithm, result) in names.iter().zip(results) {
-        let run = result?;
+    // Every run must have finished before anything is written: a failed one leaves no part of
+    // the comparison.
+    let finished: Vec<Finished> = results.into_iter().collect::<Result<_, _>>()?;
+    for (algorithm, run) in names.iter().zip(finished) {
         write_run(
             &dir.join(algorithm),
             &scenario,
@@ -232,14 +239,15 @@ pub(crate) fn compare(
     let mut json =
         serde_json::to_vec_pretty(&metrics).map_err(|e| Failure::failed(e.to_string()))?;
     json.push(b'\n');
-    output::write_atomic(&dir.join("comparison.json"), &json).map_err(Failure::failed)?;
     let table = shoal_report::comparison_markdown(&metrics);
-    output::write_atomic(&dir.join("comparison.md"), table.as_bytes()).map_err(Failure::failed)?;
-    output::write_atomic(
-        &dir.join("comparison.svg"),
-        shoal_report::comparison_svg(&scenario, &runs).as_bytes(),
-    )
-    .map_err(Failure::failed)?;
+    let mut files = output::FileSet::default();
+    files.add("comparison.json", json);
+    files.add("comparison.md", table.clone().into_bytes());
+    files.add(
+        "comparison.svg",
+        shoal_report::comparison_svg(&scenario, &runs).into_bytes(),
+    );
+    files.commit(&dir).map_err(Failure::failed)?;
     say!("{table}");
     say!(
         "wrote {}/{{comparison.json, comparison.md, comparison.svg}} and one folder per algorithm",

@@ -323,3 +323,51 @@ fn baseline_parameters_come_from_the_scenario_and_are_validated() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The id of a process that has ended.
+#[cfg(target_os = "linux")]
+fn ended_pid() -> u32 {
+    let mut child = Command::new("true").spawn().unwrap();
+    let pid = child.id();
+    child.wait().unwrap();
+    pid
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn an_output_folder_is_written_by_one_run_at_a_time_and_left_clean() {
+    let dir = scratch("locked");
+    std::fs::create_dir_all(&dir).unwrap();
+    let lock = dir.join(".shoal-lock");
+    // Held by a running process (this test): refused before simulating, the lock left alone.
+    std::fs::write(&lock, std::process::id().to_string()).unwrap();
+    let s = shoal()
+        .arg("run")
+        .arg(scenario("single-discrete"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(s.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&s.stderr);
+    assert!(stderr.contains("another shoal"), "{stderr}");
+    assert!(!dir.join("metrics.json").exists());
+    assert!(lock.exists());
+    // Left by a run that was killed: taken over, and the killed run's temporaries removed.
+    let dead = ended_pid();
+    std::fs::write(&lock, dead.to_string()).unwrap();
+    let stale = dir.join(format!(".figure.svg.tmp-{dead}"));
+    std::fs::write(&stale, "half a figure").unwrap();
+    let s = shoal()
+        .arg("run")
+        .arg(scenario("single-discrete"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(s.status.success(), "{}", String::from_utf8_lossy(&s.stderr));
+    assert!(dir.join("figure.svg").exists());
+    assert!(!stale.exists(), "the stale temporary is removed");
+    assert!(!lock.exists(), "the lock is released");
+    let _ = std::fs::remove_dir_all(dir);
+}
