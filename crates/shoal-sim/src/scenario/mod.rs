@@ -1040,6 +1040,11 @@ impl Scenario {
 /// and current use streams 1-3 of the run's seed).
 pub const WORLD_STREAM: u64 = 4;
 
+/// A `world.field` gives up after this many failed placements in a row...
+const MAX_FIELD_MISSES: usize = 100_000;
+/// ... or this many attempts per cylinder in all.
+const MAX_FIELD_ATTEMPTS_PER_OBSTACLE: usize = 1000;
+
 fn generate_field(
     c: &Checker<'_>,
     field: &raw::RawField,
@@ -1088,11 +1093,45 @@ fn generate_field(
     } else {
         ChaCha8Rng::seed_from_u64(field.seed)
     };
+    // Discs of the smallest radius, each with half the gap round it, cannot cover more of the
+    // box than the densest packing of equal discs does (pi / sqrt(12), Thue's theorem): a count
+    // beyond that is refused at once instead of after a long search.
+    let area = (max.x - min.x) * (max.y - min.y);
+    let least = std::f64::consts::PI * (r_lo + 0.5 * field.min_gap).powi(2);
+    let densest = std::f64::consts::PI / 12f64.sqrt();
+    if field.count as f64 * least > densest * area {
+        return Err(c.invalid(
+            "world.field.count",
+            field.count,
+            format!(
+                "{} cylinders of radius {} m at least {} m apart cannot fit a box of {} m^2: at \
+                 most about {:.0} could",
+                field.count,
+                compact(r_lo),
+                compact(field.min_gap),
+                compact(area),
+                (densest * area / least).floor()
+            ),
+        ));
+    }
     let mut placed: Vec<(DVec2, f64)> = Vec::with_capacity(field.count);
+    // The cylinders placed, by cell of a grid as wide as the largest spacing a check needs, so
+    // that each attempt looks at the neighbouring cells only.
+    let cell = 2.0 * r_hi + field.min_gap;
+    let cell_of = |p: DVec2| {
+        (
+            ((p.x - min.x) / cell).floor() as i64,
+            ((p.y - min.y) / cell).floor() as i64,
+        )
+    };
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    // Dart throwing ends when a run of attempts in a row all fail (the box is as full as it
+    // gets at this density), or after a budget in all: either way the work is bounded.
     let mut attempts = 0usize;
+    let mut misses = 0usize;
     while placed.len() < field.count {
         attempts += 1;
-        if attempts > 1000 * field.count.max(1) {
+        if misses > MAX_FIELD_MISSES || attempts > MAX_FIELD_ATTEMPTS_PER_OBSTACLE * field.count {
             return Err(c.invalid(
                 "world.field.count",
                 field.count,
@@ -1111,17 +1150,29 @@ fn generate_field(
         } else {
             r_lo
         };
+        let (ci, cj) = cell_of(center);
         let clear = keep_clear
             .iter()
             .all(|p| p.distance(center) >= radius + field.keep_clear)
-            && placed
-                .iter()
-                .all(|(q, r)| q.distance(center) >= r + radius + field.min_gap)
+            && (ci - 1..=ci + 1).all(|i| {
+                (cj - 1..=cj + 1).all(|j| {
+                    grid.get(&(i, j)).is_none_or(|ids| {
+                        ids.iter().all(|&k| {
+                            let (q, r) = placed[k];
+                            q.distance(center) >= r + radius + field.min_gap
+                        })
+                    })
+                })
+            })
             && existing
                 .iter()
                 .all(|o| o.distance_to_point(center) >= radius + field.min_gap);
         if clear {
+            grid.entry((ci, cj)).or_default().push(placed.len());
             placed.push((center, radius));
+            misses = 0;
+        } else {
+            misses += 1;
         }
     }
     placed

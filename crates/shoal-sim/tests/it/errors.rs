@@ -288,6 +288,14 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
             "±1e7 m",
         ),
         (
+            // Far more cylinders than the box can hold: refused at once by the packing bound,
+            // not after 1e8 placements (38 s).
+            with("world: (field: Some((count: 100000, min: (20.0, -50.0), max: (80.0, 50.0), radius: (1.0, 2.0)))),")
+                .replace("    world: (obstacles: [Circle(center: (50.0, 20.0), radius: 5.0)]),\n", ""),
+            "world.field.count",
+            "cannot fit a box of 6000 m^2",
+        ),
+        (
             // A fine outline of 5 000 vertices: refused before the pairwise test of its edges.
             GOOD.replace(
                 "Circle(center: (50.0, 20.0), radius: 5.0)",
