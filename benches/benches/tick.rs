@@ -1,13 +1,16 @@
 //! One full simulation tick (sense → perceive → decide → comms → autopilot → dynamics, plus the
-//! ground-truth checks: `Simulation::advance(&mut ())`) for groups of 1, 3, 5 and 50 vehicles in a
-//! field of cylinders, and the decision part alone (`Pilot::decide` of a leader and a follower).
+//! ground-truth checks: `Simulation::advance(&mut ())`) for groups of 1, 3, 5, 50 and 1000
+//! vehicles in a field of cylinders, and the decision part alone (`Pilot::decide` of a leader
+//! and a follower). The throughput is per vehicle, so the per-vehicle cost of each group size
+//! can be read off directly.
 //!
 //! Rates are the scenario defaults: dynamics at 20 Hz, sonar pings and decisions every 10th
 //! dynamics step (2 Hz). So two figures per group:
 //! - `tick/period/N`: one decision period, the 10 `advance()` calls from a decision step to the
-//!   next (throughput in dynamics steps, so the mean per dynamics step is the time / 10);
+//!   next (throughput in vehicle dynamics steps: the time per vehicle per step);
 //! - `tick/decision/N`: the `advance()` call of the decision step alone (ping, hull memory,
-//!   decisions, comms, then one dynamics step); the other 9 steps run untimed.
+//!   decisions, comms, then one dynamics step; throughput per vehicle); the other 9 steps run
+//!   untimed.
 //!
 //! A `Simulation` is not `Clone`, so each group runs one simulation in a fixed window: built,
 //! advanced 200 steps (10 s, the group among the obstacles) untimed, then measured over the next
@@ -29,7 +32,7 @@ use shoal_geom::{DVec2, Obstacle, Pose};
 use shoal_sim::{Scenario, Simulation};
 
 /// Group sizes benched.
-const GROUPS: [usize; 4] = [1, 3, 5, 50];
+const GROUPS: [usize; 5] = [1, 3, 5, 50, 1000];
 /// Untimed steps after building a simulation.
 const WARM_UP_STEPS: u64 = 200;
 /// Measured decision periods per simulation before a fresh one is built.
@@ -140,11 +143,14 @@ fn tick(c: &mut Criterion) {
     for n in GROUPS {
         let scenario = scenario(n);
         let mut window = Window::new(&scenario);
-        group.throughput(Throughput::Elements(STEPS_PER_DECISION));
+        if n >= 1000 {
+            group.sample_size(10);
+        }
+        group.throughput(Throughput::Elements(STEPS_PER_DECISION * n as u64));
         group.bench_function(BenchmarkId::new("period", n), |b| {
             b.iter_custom(|iters| (0..iters).map(|_| window.period(false)).sum())
         });
-        group.throughput(Throughput::Elements(1));
+        group.throughput(Throughput::Elements(n as u64));
         group.bench_function(BenchmarkId::new("decision", n), |b| {
             b.iter_custom(|iters| (0..iters).map(|_| window.period(true)).sum())
         });

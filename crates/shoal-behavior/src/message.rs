@@ -87,16 +87,45 @@ pub fn extrapolate(pose: &Pose, speed: f64, age_s: f64) -> Pose {
 /// The latest report of each other vehicle, by sender.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Roster {
+    /// In the order the senders were first heard from.
     latest: Vec<(VehicleId, f64, MemberState)>,
+    /// Each sender's place in `latest` plus one (0: not heard from), by id, for ids below
+    /// [`Roster::INDEXED_IDS`]: a report is filed in constant time, not by a search through
+    /// everyone heard from (which made each decision linear, and a step quadratic, in the size
+    /// of the group). Larger ids, which no simulation gives, are searched for.
+    place: Vec<u32>,
 }
 
 impl Roster {
+    /// Ids indexed directly (a simulation numbers its vehicles from 0, at most 1000).
+    const INDEXED_IDS: usize = 1 << 16;
+
     /// Keeps `state` if it is newer than what we have from `from`.
     pub(crate) fn absorb(&mut self, from: VehicleId, sent_at_s: f64, state: MemberState) {
-        match self.latest.iter_mut().find(|(id, _, _)| *id == from) {
-            Some(entry) if entry.1 <= sent_at_s => *entry = (from, sent_at_s, state),
-            Some(_) => {}
-            None => self.latest.push((from, sent_at_s, state)),
+        let known = if from < Self::INDEXED_IDS {
+            self.place
+                .get(from)
+                .and_then(|&k| k.checked_sub(1))
+                .map(|k| k as usize)
+        } else {
+            self.latest.iter().position(|(id, _, _)| *id == from)
+        };
+        match known {
+            Some(k) => {
+                let entry = &mut self.latest[k];
+                if entry.1 <= sent_at_s {
+                    *entry = (from, sent_at_s, state);
+                }
+            }
+            None => {
+                if from < Self::INDEXED_IDS {
+                    if self.place.len() <= from {
+                        self.place.resize(from + 1, 0);
+                    }
+                    self.place[from] = self.latest.len() as u32 + 1;
+                }
+                self.latest.push((from, sent_at_s, state));
+            }
         }
     }
 
@@ -131,5 +160,48 @@ impl Roster {
                     Neighbour::moving(&extrapolate(&s.pose, s.speed, now_s - t), s.speed)
                 }),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn state(x: f64) -> MemberState {
+        MemberState {
+            pose: Pose::new(shoal_geom::DVec2::new(x, 0.0), 0.0),
+            speed: 0.0,
+        }
+    }
+
+    proptest! {
+        /// The roster holds, for each sender, its newest report, in the order senders were
+        /// first heard: the same as a search through a plain list, for small ids (indexed)
+        /// and for ids beyond the index.
+        #[test]
+        fn the_roster_keeps_each_sender_s_newest_report(
+            reports in prop::collection::vec(
+                (prop_oneof![0usize..8, (Roster::INDEXED_IDS - 2)..(Roster::INDEXED_IDS + 2)], 0.0..100.0f64),
+                0..60,
+            ),
+        ) {
+            let mut roster = Roster::default();
+            let mut plain: Vec<(VehicleId, f64, f64)> = Vec::new();
+            for (k, &(from, sent)) in reports.iter().enumerate() {
+                roster.absorb(from, sent, state(k as f64));
+                match plain.iter_mut().find(|(id, _, _)| *id == from) {
+                    Some(e) if e.1 <= sent => *e = (from, sent, k as f64),
+                    Some(_) => {}
+                    None => plain.push((from, sent, k as f64)),
+                }
+            }
+            let held: Vec<(VehicleId, f64, f64)> = roster
+                .latest
+                .iter()
+                .map(|(id, t, s)| (*id, *t, s.pose.position.x))
+                .collect();
+            prop_assert_eq!(held, plain);
+        }
     }
 }

@@ -2,6 +2,8 @@
 //! paper's control software sends at a fixed frequency), every message reaches each other
 //! vehicle after the latency unless it is lost or out of range. Deterministic for a seed.
 
+use std::collections::VecDeque;
+
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use shoal_behavior::Message;
@@ -12,7 +14,6 @@ use crate::scenario::CommsConfig;
 #[derive(Debug, Clone)]
 struct InFlight {
     deliver_at_s: f64,
-    to: usize,
     message: Message,
 }
 
@@ -21,7 +22,11 @@ struct InFlight {
 pub struct Comms {
     config: CommsConfig,
     last_sent_s: Vec<f64>,
-    in_flight: Vec<InFlight>,
+    /// Per recipient, its messages in the order they were sent. Every message takes the same
+    /// latency, so that is also the order they arrive in, and a delivery looks only at the
+    /// front of its recipient's queue (with one shared queue, each delivery scanned every
+    /// message in flight: cubic in the number of vehicles).
+    in_flight: Vec<VecDeque<InFlight>>,
     sent: u64,
     lost: u64,
 }
@@ -32,7 +37,7 @@ impl Comms {
         Self {
             config,
             last_sent_s: vec![f64::NEG_INFINITY; vehicles],
-            in_flight: Vec::new(),
+            in_flight: vec![VecDeque::new(); vehicles],
             sent: 0,
             lost: 0,
         }
@@ -73,23 +78,29 @@ impl Comms {
                 self.lost += 1;
                 continue;
             }
-            self.in_flight.push(InFlight {
-                deliver_at_s: now_s + self.config.latency_s,
-                to,
-                message: message.clone(),
-            });
+            if let Some(queue) = self.in_flight.get_mut(to) {
+                queue.push_back(InFlight {
+                    deliver_at_s: now_s + self.config.latency_s,
+                    message: message.clone(),
+                });
+            }
         }
     }
 
     /// Moves every message for `to` that has arrived by `now_s` into `inbox`, oldest first.
     pub fn deliver(&mut self, now_s: f64, to: usize, inbox: &mut Vec<Message>) {
         inbox.clear();
-        // Messages are queued in the order they were sent, and extraction keeps that order.
-        inbox.extend(
-            self.in_flight
-                .extract_if(.., |m| m.to == to && m.deliver_at_s <= now_s + 1e-9)
-                .map(|m| m.message),
-        );
+        let Some(queue) = self.in_flight.get_mut(to) else {
+            return;
+        };
+        while queue
+            .front()
+            .is_some_and(|m| m.deliver_at_s <= now_s + 1e-9)
+        {
+            if let Some(m) = queue.pop_front() {
+                inbox.push(m.message);
+            }
+        }
     }
 
     /// Messages offered to the link, per recipient.

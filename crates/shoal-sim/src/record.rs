@@ -109,6 +109,7 @@ pub struct Recorder<'s> {
     delta_sum: f64,
     delta_count: usize,
     positions: Vec<DVec2>,
+    scratch: Vec<DVec2>,
     /// The latest recorded frame's time and delta.
     last_delta: Option<(f64, f64)>,
     /// Whether frames are kept (not for runs that only need their metrics).
@@ -147,6 +148,7 @@ impl<'s> Recorder<'s> {
             delta_sum: 0.0,
             delta_count: 0,
             positions: Vec::new(),
+            scratch: Vec::new(),
             last_delta: None,
             keep_frames: true,
         }
@@ -201,12 +203,12 @@ impl Observer for Recorder<'_> {
                 track.arrived_at_s = Some(tick.time_s);
             }
         }
-        for (i, a) in tick.vehicles.iter().enumerate() {
-            for b in &tick.vehicles[i + 1..] {
-                let d = a.pose.position.distance(b.pose.position);
-                r.min_inter_vehicle_m = Some(r.min_inter_vehicle_m.map_or(d, |m| m.min(d)));
-                r.max_inter_vehicle_m = Some(r.max_inter_vehicle_m.map_or(d, |m| m.max(d)));
-            }
+        self.positions.clear();
+        self.positions
+            .extend(tick.vehicles.iter().map(|v| v.pose.position));
+        if let Some((near, far)) = spacing_extremes(&mut self.positions, &mut self.scratch) {
+            r.min_inter_vehicle_m = Some(r.min_inter_vehicle_m.map_or(near, |m| m.min(near)));
+            r.max_inter_vehicle_m = Some(r.max_inter_vehicle_m.map_or(far, |m| m.max(far)));
         }
         let formation = tick.vehicles.first().and_then(|l| l.formation);
         if let (Some(prev), Some(now)) = (self.last.first().and_then(|l| l.formation), formation)
@@ -277,6 +279,76 @@ impl Observer for Recorder<'_> {
     }
 }
 
+/// The nearest and the farthest two of `points` are apart, m (`None` for fewer than two),
+/// without comparing every pair: the nearest by a sweep along x (a pair farther apart in x than
+/// the nearest found so far cannot be nearer), the farthest among the corners of their convex
+/// hull (the farthest pair of a set is a pair of its hull's corners). `points` is reordered;
+/// `scratch` holds the hull. Both are distances between the same two points as a comparison of
+/// all pairs finds, so the figures are the same to the bit. Kept beside its plain twin
+/// [`spacing_extremes_by_pairs`], which a property compares it with.
+pub(crate) fn spacing_extremes(
+    points: &mut [DVec2],
+    scratch: &mut Vec<DVec2>,
+) -> Option<(f64, f64)> {
+    if points.len() < 2 {
+        return None;
+    }
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let mut near = f64::INFINITY;
+    for (i, a) in points.iter().enumerate() {
+        for b in &points[i + 1..] {
+            if b.x - a.x > near {
+                break;
+            }
+            near = near.min(a.distance(*b));
+        }
+    }
+    // Andrew's monotone chain over the sorted points, collinear ones dropped.
+    scratch.clear();
+    let cross = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
+    for &p in points.iter() {
+        while scratch.len() >= 2
+            && cross(scratch[scratch.len() - 2], scratch[scratch.len() - 1], p) <= 0.0
+        {
+            scratch.pop();
+        }
+        scratch.push(p);
+    }
+    let lower = scratch.len() + 1;
+    for &p in points.iter().rev().skip(1) {
+        while scratch.len() >= lower
+            && cross(scratch[scratch.len() - 2], scratch[scratch.len() - 1], p) <= 0.0
+        {
+            scratch.pop();
+        }
+        scratch.push(p);
+    }
+    let mut far: f64 = 0.0;
+    for (i, a) in scratch.iter().enumerate() {
+        for b in &scratch[i + 1..] {
+            far = far.max(a.distance(*b));
+        }
+    }
+    Some((near, far))
+}
+
+/// [`spacing_extremes`] by comparing every pair.
+#[cfg(test)]
+pub(crate) fn spacing_extremes_by_pairs(points: &[DVec2]) -> Option<(f64, f64)> {
+    if points.len() < 2 {
+        return None;
+    }
+    let (mut near, mut far) = (f64::INFINITY, 0.0f64);
+    for (i, a) in points.iter().enumerate() {
+        for b in &points[i + 1..] {
+            let d = a.distance(*b);
+            near = near.min(d);
+            far = far.max(d);
+        }
+    }
+    Some((near, far))
+}
+
 /// The formation deviation δ of `vehicles` against the shape of `formation` (the scenario's
 /// shape of that kind), through the `positions` buffer; `None` for a lone vehicle.
 fn formation_deviation(
@@ -291,4 +363,47 @@ fn formation_deviation(
     positions.clear();
     positions.extend(vehicles.iter().map(|v| v.pose.position));
     deviation(positions, scenario.formation_of(formation)).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn check(points: &[DVec2]) -> Result<(), TestCaseError> {
+        let mut sorted = points.to_vec();
+        let fast = spacing_extremes(&mut sorted, &mut Vec::new());
+        prop_assert_eq!(fast, spacing_extremes_by_pairs(points));
+        Ok(())
+    }
+
+    proptest! {
+        #[test]
+        fn the_sweep_and_the_hull_find_what_every_pair_does(
+            points in prop::collection::vec((-500.0..500.0f64, -500.0..500.0f64), 0..80),
+        ) {
+            let points: Vec<DVec2> = points.into_iter().map(|(x, y)| DVec2::new(x, y)).collect();
+            check(&points)?;
+        }
+
+        #[test]
+        fn lines_grids_and_repeats_too(
+            n in 2usize..40,
+            step in 0.1..20.0f64,
+            angle in 0.0..std::f64::consts::TAU,
+            repeat in 0usize..3,
+        ) {
+            // Collinear points, a grid (many equal spacings), and repeated points.
+            let dir = DVec2::from_angle(angle);
+            let line: Vec<DVec2> = (0..n).map(|k| dir * (k as f64 * step)).collect();
+            check(&line)?;
+            let grid: Vec<DVec2> = (0..n)
+                .map(|k| DVec2::new((k % 5) as f64, (k / 5) as f64) * step)
+                .collect();
+            check(&grid)?;
+            let mut repeated = grid.clone();
+            repeated.extend(grid.iter().take(repeat));
+            check(&repeated)?;
+        }
+    }
 }
