@@ -315,3 +315,41 @@ fn a_thin_wall_stops_a_vehicle_at_every_allowed_rate() {
         }
     }
 }
+
+#[test]
+fn a_thousand_vehicles_run() {
+    // The most a scenario may hold: a leader and 999 followers in a wedge, 20 m between ranks,
+    // in a field of cylinders. Before, a delivery of messages looked through every message in
+    // flight (cubic in the group) and 1000 vehicles did not finish; the group's cost per
+    // vehicle is in the tick bench.
+    let slots: Vec<String> = (1..1000usize)
+        .map(|k| {
+            let rank = k.div_ceil(2) as f64;
+            format!(
+                "({:.1}, {:.1})",
+                rank * 20.0,
+                if k % 2 == 1 { 150.0 } else { -150.0 }
+            )
+        })
+        .collect();
+    let followers = vec!["(role: Follower)"; 999].join(", ");
+    let text = format!(
+        "(
+    name: \"thousand\",
+    duration_s: 2.0,
+    vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0))), {followers}],
+    formation: Slots([{}]),
+    narrow_formation: Inline(spacing: 15.0, followers: 999),
+    goal: (3000.0, 0.0),
+    world: (field: Some((count: 135, min: (-480.0, -300.0), max: (420.0, 300.0), radius: (4.0, 9.0), keep_clear: 40.0, min_gap: 30.0, seed: 3))),
+)",
+        slots.join(", ")
+    );
+    let (_, recording, m) = run_text(&text, &[]);
+    assert_eq!(m.outcome, "timeout", "{}", m.outcome_detail);
+    assert_eq!(m.collisions, 0);
+    assert_eq!(m.vehicles.len(), 1000);
+    let last = recording.frames.last().expect("frames");
+    assert_eq!(last.vehicles.len(), 1000);
+    assert!(last.time_s >= 2.0);
+}
