@@ -153,6 +153,25 @@ fn segments_cross(a0: DVec2, a1: DVec2, b0: DVec2, b1: DVec2) -> bool {
     on(b0, a0, a1, d1) || on(b1, a0, a1, d2) || on(a0, b0, b1, d3) || on(a1, b0, b1, d4)
 }
 
+/// The first two non-adjacent edges of the closed outline `vertices` that cross or touch, by
+/// the index of their first vertex.
+fn first_crossing(vertices: &[DVec2]) -> Option<(usize, usize)> {
+    let n = vertices.len();
+    (0..n).find_map(|i| {
+        ((i + 1)..n)
+            .filter(|&j| !(j == i + 1 || (i == 0 && j == n - 1)))
+            .find(|&j| {
+                segments_cross(
+                    vertices[i],
+                    vertices[(i + 1) % n],
+                    vertices[j],
+                    vertices[(j + 1) % n],
+                )
+            })
+            .map(|j| (i, j))
+    })
+}
+
 fn is_convex_ccw(vertices: &[DVec2]) -> bool {
     let n = vertices.len();
     (0..n).all(|i| {
@@ -240,25 +259,29 @@ impl Obstacle {
         }
         let area2 = twice_signed_area(&loop_);
         if area2 == 0.0 || !area2.is_finite() {
-            return Err(ShapeError::ZeroArea);
+            // A symmetric bow tie has no net area either: it is reported as crossing itself,
+            // which is what is wrong with it.
+            let far = loop_.iter().fold(loop_[0], |f, &v| {
+                if v.distance_squared(loop_[0]) > f.distance_squared(loop_[0]) {
+                    v
+                } else {
+                    f
+                }
+            });
+            let collinear = loop_
+                .iter()
+                .all(|&v| (v - loop_[0]).perp_dot(far - loop_[0]) == 0.0);
+            return Err(match first_crossing(&loop_).filter(|_| !collinear) {
+                Some((first, second)) => ShapeError::SelfIntersecting { first, second },
+                None => ShapeError::ZeroArea,
+            });
         }
         if area2 < 0.0 {
             loop_.reverse();
         }
         let n = loop_.len();
-        for i in 0..n {
-            for j in (i + 1)..n {
-                let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-                if adjacent {
-                    continue;
-                }
-                if segments_cross(loop_[i], loop_[(i + 1) % n], loop_[j], loop_[(j + 1) % n]) {
-                    return Err(ShapeError::SelfIntersecting {
-                        first: i,
-                        second: j,
-                    });
-                }
-            }
+        if let Some((first, second)) = first_crossing(&loop_) {
+            return Err(ShapeError::SelfIntersecting { first, second });
         }
         let (mins, maxs) = loop_.iter().fold(
             (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),

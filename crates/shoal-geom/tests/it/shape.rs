@@ -43,6 +43,24 @@ fn bad_shapes_are_refused_with_the_field() {
         Obstacle::polygon(&bow_tie),
         Err(ShapeError::SelfIntersecting { .. })
     ));
+    // A symmetric one encloses no net area, but what is wrong with it is the crossing (it was
+    // reported as having collinear vertices).
+    let symmetric = [
+        DVec2::ZERO,
+        DVec2::new(10.0, 10.0),
+        DVec2::new(10.0, 0.0),
+        DVec2::new(0.0, 10.0),
+    ];
+    assert_eq!(
+        Obstacle::polygon(&symmetric).unwrap_err(),
+        ShapeError::SelfIntersecting {
+            first: 0,
+            second: 2
+        }
+    );
+    // Four points on a line are still collinear.
+    let line = [0.0, 1.0, 2.0, 3.0].map(|x| DVec2::new(x, 0.0));
+    assert_eq!(Obstacle::polygon(&line).unwrap_err(), ShapeError::ZeroArea);
 }
 
 #[test]
