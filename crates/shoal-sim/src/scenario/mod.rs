@@ -49,6 +49,72 @@ pub const MAX_COORDINATE_M: f64 = 1e7;
 const START_RANGE: &str =
     "must be (x, y, heading_deg) with x and y within ±1e7 m and the heading within ±3600 degrees";
 
+/// A formation as a message shows it, in the file's words (a long list of slots by its count).
+fn formation_value(raw: &RawFormation) -> String {
+    match raw {
+        RawFormation::Single => "Single".to_string(),
+        RawFormation::FiveVehicle => "FiveVehicle".to_string(),
+        RawFormation::Triangle {
+            distance,
+            angle_deg,
+        } => format!(
+            "Triangle(distance: {}, angle_deg: {})",
+            compact(*distance),
+            compact(*angle_deg)
+        ),
+        RawFormation::Inline { spacing, followers } => format!(
+            "Inline(spacing: {}, followers: {followers})",
+            compact(*spacing)
+        ),
+        RawFormation::Slots(slots) if slots.len() <= 4 => format!(
+            "Slots([{}])",
+            slots
+                .iter()
+                .map(|(l, phi)| format!("({}, {})", compact(*l), compact(*phi)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        RawFormation::Slots(slots) => format!("Slots of {} slots", slots.len()),
+    }
+}
+
+/// A current as a message shows it, in the file's words.
+fn current_value(raw: &RawCurrent) -> String {
+    match raw {
+        RawCurrent::None => "None".to_string(),
+        RawCurrent::Constant {
+            speed,
+            direction_deg,
+        } => format!(
+            "Constant(speed: {}, direction_deg: {})",
+            compact(*speed),
+            compact(*direction_deg)
+        ),
+        RawCurrent::GaussMarkov {
+            speed,
+            direction_deg,
+            speed_min,
+            speed_max,
+            time_constant_s,
+            speed_sigma,
+            direction_sigma_deg,
+            direction_max_deviation_deg,
+        } => format!(
+            "GaussMarkov(speed: {}, direction_deg: {}, speed_min: {}, speed_max: {}, \
+             time_constant_s: {}, speed_sigma: {}, direction_sigma_deg: {}, \
+             direction_max_deviation_deg: {})",
+            compact(*speed),
+            compact(*direction_deg),
+            compact(*speed_min),
+            compact(*speed_max),
+            compact(*time_constant_s),
+            compact(*speed_sigma),
+            compact(*direction_sigma_deg),
+            compact(*direction_max_deviation_deg)
+        ),
+    }
+}
+
 /// An obstacle as a message shows it: in the file's words, a polygon by its vertex count and
 /// first vertex (the whole outline may be thousands of points).
 fn obstacle_value(o: &RawObstacle) -> String {
@@ -357,7 +423,7 @@ impl Checker<'_> {
                     .collect(),
             ),
         };
-        result.map_err(|e| self.invalid(field, format!("{raw:?}"), e.to_string()))
+        result.map_err(|e| self.invalid(field, formation_value(raw), e.to_string()))
     }
 }
 
@@ -910,7 +976,7 @@ impl Scenario {
                 B::Planner(P::Weight { field, value } | P::Distance { field, value }) => {
                     c.invalid(format!("behavior.{field}"), compact(*value), e.to_string())
                 }
-                _ => c.invalid("behavior", format!("{b:?}"), e.to_string()),
+                _ => c.invalid("behavior", "(as given)", e.to_string()),
             }
         })?;
         let recovery_threshold = c.positive("behavior.recovery_threshold", b.recovery_threshold)?;
@@ -990,7 +1056,7 @@ impl Scenario {
                 )
             }
         }
-        .map_err(|e| c.invalid("current", format!("{:?}", raw.current), e.to_string()))?;
+        .map_err(|e| c.invalid("current", current_value(&raw.current), e.to_string()))?;
 
         Ok(Self {
             name: raw.name.clone(),
@@ -1057,7 +1123,7 @@ fn generate_field(
     if !(max.x > min.x && max.y > min.y) {
         return Err(c.invalid(
             "world.field.max",
-            format!("{max:?}"),
+            format!("({}, {})", compact(max.x), compact(max.y)),
             "must lie above and right of world.field.min",
         ));
     }
@@ -1178,8 +1244,13 @@ fn generate_field(
     placed
         .into_iter()
         .map(|(center, radius)| {
-            Obstacle::circle(center, radius)
-                .map_err(|e| c.invalid("world.field", format!("{center:?}"), e.to_string()))
+            Obstacle::circle(center, radius).map_err(|e| {
+                c.invalid(
+                    "world.field",
+                    format!("({}, {})", compact(center.x), compact(center.y)),
+                    e.to_string(),
+                )
+            })
         })
         .collect()
 }

@@ -329,3 +329,39 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
         }
     }
 }
+
+#[test]
+fn values_are_shown_in_the_file_s_words() {
+    // A formation of ten slots, one of them at a negative distance: the value is the list's
+    // size, not a dump of every slot; a current as the file writes it, not a struct.
+    let slots: Vec<String> = (0..10)
+        .map(|k| format!("({}.0, 90.0)", if k == 3 { -5 } else { 10 + 10 * k }))
+        .collect();
+    let bad_slots = GOOD.replace(
+        "formation: Single,",
+        &format!("formation: Slots([{}]),", slots.join(", ")),
+    );
+    let bad_current = GOOD.replace(
+        "goal: (100.0, 0.0),",
+        "goal: (100.0, 0.0),\n    current: GaussMarkov(speed: 0.2, direction_deg: 0.0, speed_min: 0.3, speed_max: 0.1, time_constant_s: 100.0, speed_sigma: 0.01, direction_sigma_deg: 0.5, direction_max_deviation_deg: 30.0),",
+    );
+    for (text, field, shown) in [
+        (bad_slots, "formation", "Slots of 10 slots"),
+        (
+            bad_current,
+            "current",
+            "GaussMarkov(speed: 0.2, direction_deg: 0,",
+        ),
+    ] {
+        match error(&text) {
+            ScenarioError::Invalid {
+                field: f, value, ..
+            } => {
+                assert_eq!(f, field);
+                assert!(value.starts_with(shown), "{field}: {value}");
+                assert!(!value.contains('{') && !value.contains("DVec2"), "{value}");
+            }
+            other => panic!("{field}: {other:?}"),
+        }
+    }
+}
