@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use shoal_formation::Formation;
-use shoal_geom::Pose;
+use shoal_geom::{DVec2, Pose};
 
 use crate::separation::Neighbour;
 
@@ -73,14 +73,47 @@ impl LeaderBroadcast {
 /// Where a vehicle that reported `pose` and `speed` `age_s` seconds ago is now, by dead
 /// reckoning along its heading (capped at 10 s, beyond which the report is too old to push).
 pub fn extrapolate(pose: &Pose, speed: f64, age_s: f64) -> Pose {
+    extrapolate_along(pose, shoal_geom::heading_vector(pose.heading), speed, age_s)
+}
+
+/// [`extrapolate`] with the heading's unit vector `along` already known.
+fn extrapolate_along(pose: &Pose, along: DVec2, speed: f64, age_s: f64) -> Pose {
     let age = if age_s.is_finite() {
         age_s.clamp(0.0, 10.0)
     } else {
         0.0
     };
     Pose {
-        position: pose.position + shoal_geom::heading_vector(pose.heading) * (speed * age),
+        position: pose.position + along * (speed * age),
         heading: pose.heading,
+    }
+}
+
+/// A report kept in the roster: when it was sent, the state, and the unit vector of its heading
+/// (worked out once per report, not at every decision for every member).
+#[derive(Debug, Clone, Copy)]
+struct Report {
+    sent_at_s: f64,
+    state: MemberState,
+    along: DVec2,
+}
+
+impl Report {
+    fn new(sent_at_s: f64, state: MemberState) -> Self {
+        Self {
+            sent_at_s,
+            state,
+            along: shoal_geom::heading_vector(state.pose.heading),
+        }
+    }
+
+    fn at(&self, now_s: f64) -> Pose {
+        extrapolate_along(
+            &self.state.pose,
+            self.along,
+            self.state.speed,
+            now_s - self.sent_at_s,
+        )
     }
 }
 
@@ -88,7 +121,7 @@ pub fn extrapolate(pose: &Pose, speed: f64, age_s: f64) -> Pose {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Roster {
     /// In the order the senders were first heard from.
-    latest: Vec<(VehicleId, f64, MemberState)>,
+    latest: Vec<(VehicleId, Report)>,
     /// Each sender's place in `latest` plus one (0: not heard from), by id, for ids below
     /// [`Roster::INDEXED_IDS`]: a report is filed in constant time, not by a search through
     /// everyone heard from (which made each decision linear, and a step quadratic, in the size
@@ -108,13 +141,13 @@ impl Roster {
                 .and_then(|&k| k.checked_sub(1))
                 .map(|k| k as usize)
         } else {
-            self.latest.iter().position(|(id, _, _)| *id == from)
+            self.latest.iter().position(|(id, _)| *id == from)
         };
         match known {
             Some(k) => {
                 let entry = &mut self.latest[k];
-                if entry.1 <= sent_at_s {
-                    *entry = (from, sent_at_s, state);
+                if entry.1.sent_at_s <= sent_at_s {
+                    *entry = (from, Report::new(sent_at_s, state));
                 }
             }
             None => {
@@ -124,7 +157,7 @@ impl Roster {
                     }
                     self.place[from] = self.latest.len() as u32 + 1;
                 }
-                self.latest.push((from, sent_at_s, state));
+                self.latest.push((from, Report::new(sent_at_s, state)));
             }
         }
     }
@@ -134,8 +167,8 @@ impl Roster {
         out.extend(
             self.latest
                 .iter()
-                .filter(|(id, _, _)| *id != me)
-                .map(|(_, t, s)| extrapolate(&s.pose, s.speed, now_s - t).position),
+                .filter(|(id, _)| *id != me)
+                .map(|(_, r)| r.at(now_s).position),
         );
     }
 
@@ -146,7 +179,7 @@ impl Roster {
     ) -> impl Iterator<Item = (VehicleId, shoal_geom::DVec2)> + '_ {
         self.latest
             .iter()
-            .map(move |(id, t, s)| (*id, extrapolate(&s.pose, s.speed, now_s - t).position))
+            .map(move |(id, r)| (*id, r.at(now_s).position))
     }
 
     /// Everyone's dead-reckoned position and reported velocity at `now_s`, except `me`, into
@@ -155,9 +188,11 @@ impl Roster {
         out.extend(
             self.latest
                 .iter()
-                .filter(|(id, _, _)| *id != me)
-                .map(|(_, t, s)| {
-                    Neighbour::moving(&extrapolate(&s.pose, s.speed, now_s - t), s.speed)
+                .filter(|(id, _)| *id != me)
+                .map(|(_, r)| Neighbour {
+                    position: r.at(now_s).position,
+                    velocity: r.along * r.state.speed,
+                    keeps_course: false,
                 }),
         );
     }
@@ -199,7 +234,7 @@ mod tests {
             let held: Vec<(VehicleId, f64, f64)> = roster
                 .latest
                 .iter()
-                .map(|(id, t, s)| (*id, *t, s.pose.position.x))
+                .map(|(id, r)| (*id, r.sent_at_s, r.state.pose.position.x))
                 .collect();
             prop_assert_eq!(held, plain);
         }
