@@ -108,6 +108,9 @@ impl FileSet {
     }
 }
 
+/// A lock file younger than this without a process id in it is one being created, s.
+const LOCK_BEING_WRITTEN_S: f64 = 5.0;
+
 /// The lock on an output folder while a run writes into it: the file `.shoal-lock` holding the
 /// writer's process id, removed when the lock is dropped. A lock left by a process that is no
 /// longer running is taken over.
@@ -144,7 +147,20 @@ impl OutLock {
                                 dir.display()
                             ));
                         }
-                        // Left by a run that was killed (or half-written): take it over.
+                        // No id yet: another run is creating it this very moment.
+                        None if fs::metadata(&path)
+                            .and_then(|m| m.modified())
+                            .ok()
+                            .and_then(|t| t.elapsed().ok())
+                            .is_some_and(|age| age.as_secs_f64() < LOCK_BEING_WRITTEN_S) =>
+                        {
+                            return Err(format!(
+                                "another shoal is starting to write into {}; wait for it, or \
+                                 choose another --out",
+                                dir.display()
+                            ));
+                        }
+                        // Left by a run that was killed: take it over.
                         _ => {
                             let _ = fs::remove_file(&path);
                         }

@@ -1159,23 +1159,26 @@ fn generate_field(
     } else {
         ChaCha8Rng::seed_from_u64(field.seed)
     };
-    // Discs of the smallest radius, each with half the gap round it, cannot cover more of the
-    // box than the densest packing of equal discs does (pi / sqrt(12), Thue's theorem): a count
-    // beyond that is refused at once instead of after a long search.
-    let area = (max.x - min.x) * (max.y - min.y);
-    let least = std::f64::consts::PI * (r_lo + 0.5 * field.min_gap).powi(2);
+    // Discs of the smallest radius, each with half the gap round it, do not overlap, and lie
+    // within the box grown by that radius (their centres are in the box): they cannot cover
+    // more of it than the densest packing of equal discs does (pi / sqrt(12), Thue's theorem).
+    // A count beyond that is refused at once instead of after a long search.
+    let grown = r_lo + 0.5 * field.min_gap;
+    let area = (max.x - min.x + 2.0 * grown) * (max.y - min.y + 2.0 * grown);
+    let least = std::f64::consts::PI * grown.powi(2);
     let densest = std::f64::consts::PI / 12f64.sqrt();
     if field.count as f64 * least > densest * area {
         return Err(c.invalid(
             "world.field.count",
             field.count,
             format!(
-                "{} cylinders of radius {} m at least {} m apart cannot fit a box of {} m^2: at \
-                 most about {:.0} could",
+                "{} cylinders of radius {} m at least {} m apart cannot fit a box of {} m × {} m: \
+                 at most about {:.0} could",
                 field.count,
                 compact(r_lo),
                 compact(field.min_gap),
-                compact(area),
+                compact(max.x - min.x),
+                compact(max.y - min.y),
                 (densest * area / least).floor()
             ),
         ));

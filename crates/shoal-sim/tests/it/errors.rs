@@ -293,7 +293,7 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
             with("world: (field: Some((count: 100000, min: (20.0, -50.0), max: (80.0, 50.0), radius: (1.0, 2.0)))),")
                 .replace("    world: (obstacles: [Circle(center: (50.0, 20.0), radius: 5.0)]),\n", ""),
             "world.field.count",
-            "cannot fit a box of 6000 m^2",
+            "cannot fit a box of 60 m × 100 m",
         ),
         (
             // A fine outline of 5 000 vertices: refused before the pairwise test of its edges.
