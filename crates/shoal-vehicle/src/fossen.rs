@@ -397,7 +397,7 @@ impl Fossen3Dof {
                 sign * (2.0 * a * v_r * v_r + r * r * a3),
                 sign * 2.0 * v_r * r * a3,
             )
-        } else {
+        } else if r.abs() >= 1e-60 || r.is_nan() {
             // w changes sign on the hull, so |r| a > |v_r| and dividing by r is well conditioned:
             // int w|w| dx = [w^2|w|/3] / r,  int x w|w| dx = [w^3|w|/4 - v_r w^2|w|/3] / r^2.
             let f = |w: f64| w * w * w.abs() / 3.0;
@@ -406,6 +406,20 @@ impl Fossen3Dof {
             (
                 (f(w2) - f(w1)) / r,
                 (g(w2) - g(w1) - v_r * (f(w2) - f(w1))) / (r * r),
+            )
+        } else {
+            // A yaw rate so small that the powers of w above underflow, and the quotients with
+            // them (to 0/0 once r^2 does: a start a subnormal distance off the line to its goal
+            // gave a NaN state). The same integrals in s = v_r / r (|s| < a), w = r (x + s):
+            // int w|w| dx = r|r| [t^2|t|/3], int x w|w| dx = r|r| [t^3|t|/4 - s t^2|t|/3], t = x + s.
+            let f = |t: f64| t * t * t.abs() / 3.0;
+            let g = |t: f64| t * t * t * t.abs() / 4.0;
+            let s = v_r / r;
+            let (t1, t2) = (s - a, s + a);
+            let scale = r * r.abs();
+            (
+                scale * (f(t2) - f(t1)),
+                scale * (g(t2) - g(t1) - s * (f(t2) - f(t1))),
             )
         };
         (-k * y_int, -k * n_int)
@@ -614,6 +628,7 @@ impl Vehicle for Fossen3Dof {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use shoal_geom::Pose;
 
     #[test]
     fn remus_preset_matches_published_mass_and_size() {
@@ -657,6 +672,58 @@ mod tests {
                 "({v}, {r}): {yc} {nc} vs {y} {n}"
             );
         }
+    }
+
+    /// A yaw rate whose square underflows gave 0/0 in the cross-flow's closed form, and a NaN
+    /// state one step later (found by fuzzing: a start 1e-308 m off the line to the goal).
+    #[test]
+    fn crossflow_of_a_vanishing_yaw_rate_is_finite_and_vanishes() {
+        let auv = Fossen3Dof::remus100(VehicleState::default()).unwrap();
+        let a = 0.5 * auv.params.length;
+        for r in [
+            1e-150, 1e-160, 1e-200, 1e-300, 1e-311, 5e-324, -1e-170, -5e-324,
+        ] {
+            for share in [0.0, 0.5, -0.99] {
+                let v = share * r * a;
+                let (y, n) = auv.crossflow(v, r);
+                assert!(y.is_finite() && n.is_finite(), "({v:e}, {r:e}): {y} {n}");
+                assert!(
+                    y.abs() < 1e-290 && n.abs() < 1e-290,
+                    "({v:e}, {r:e}): {y} {n}"
+                );
+            }
+        }
+        // At a fixed v_r / r the forces scale as r|r|: the scaled form (r = 1e-100) agrees with
+        // the closed form (r = 1).
+        let (y1, n1) = auv.crossflow(0.3 * a, 1.0);
+        let r = 1e-100;
+        let (y, n) = auv.crossflow(0.3 * a * r, r);
+        assert!((y / (r * r) - y1).abs() < 1e-9 * y1.abs(), "{y:e} {y1:e}");
+        assert!((n / (r * r) - n1).abs() < 1e-9 * n1.abs(), "{n:e} {n1:e}");
+        // Either side of the switch between the two forms, the forces scale alike.
+        for r in [1.0000001e-60, 0.9999999e-60] {
+            let (y, n) = auv.crossflow(0.3 * a * r, r);
+            assert!(
+                (y / (r * r) - y1).abs() < 1e-6 * y1.abs(),
+                "{r:e}: {y:e} {y1:e}"
+            );
+            assert!(
+                (n / (r * r) - n1).abs() < 1e-6 * n1.abs(),
+                "{r:e}: {n:e} {n1:e}"
+            );
+        }
+
+        let mut heading_off = Fossen3Dof::remus100(VehicleState::cruising(
+            Pose::new(DVec2::new(0.0, 1e-308), -1.9e-311),
+            1.5,
+        ))
+        .unwrap();
+        let dt = TimeStep::new(0.05).unwrap();
+        for _ in 0..100 {
+            heading_off.step(&ActuatorCommand::new(0.6, 1e-300), DVec2::ZERO, dt);
+        }
+        let s = heading_off.state();
+        assert!(s.pose.position.is_finite() && s.pose.heading.is_finite() && s.nu.r.is_finite());
     }
 
     #[test]
