@@ -72,6 +72,13 @@ pub const CLEARANCE_MARGIN_M: f64 = 0.5;
 pub const CHANNEL_ATTEMPTS: usize = 64;
 /// Placement attempts per obstacle before a scattering generator reports that they do not fit.
 pub const PLACEMENT_ATTEMPTS_PER_OBSTACLE: usize = 1000;
+/// Placement attempts in all (the first placement and the re-placement beside the path
+/// together) before a scattering generator reports that the obstacles do not fit: about half
+/// a second (4096 obstacles in a box that holds 88 took 4 million draws, 3 s, to an error).
+pub const MAX_PLACEMENT_ATTEMPTS: usize = 1_000_000;
+/// Placement attempts that fail in a row before a scattering generator reports that the
+/// obstacles do not fit (the box is as full as it gets).
+pub const MAX_PLACEMENT_MISSES: usize = 100_000;
 /// The path grid's cells per clearance: the cell side is `clearance_m / 6` (coarser only when the
 /// grid would exceed [`MAX_GRID_CELLS`]).
 pub const GRID_CELLS_PER_CLEARANCE: f64 = 6.0;
@@ -1860,7 +1867,9 @@ mod scatter {
     }
 
     /// Draws until `placed` holds `target` live obstacles that fit (and cover no cell of
-    /// `on_path`, when given), at most [`PLACEMENT_ATTEMPTS_PER_OBSTACLE`] draws per obstacle.
+    /// `on_path`, when given): at most [`PLACEMENT_ATTEMPTS_PER_OBSTACLE`] draws per obstacle,
+    /// [`MAX_PLACEMENT_MISSES`] failed draws in a row, and [`MAX_PLACEMENT_ATTEMPTS`] in all,
+    /// counted in `drawn` across calls.
     fn place(
         p: &Params,
         around: &Surroundings<'_>,
@@ -1868,20 +1877,24 @@ mod scatter {
         placed: &mut Placed,
         wanted: usize,
         path: Option<(&Grid, &[bool])>,
+        drawn: &mut usize,
     ) -> Result<(), GeneratorError> {
         let budget = PLACEMENT_ATTEMPTS_PER_OBSTACLE.saturating_mul(wanted.max(1));
         let mut done = 0;
         let mut attempts = 0;
+        let mut misses = 0;
         while done < wanted {
-            attempts += 1;
-            if attempts > budget {
+            if attempts >= budget
+                || misses >= MAX_PLACEMENT_MISSES
+                || *drawn >= MAX_PLACEMENT_ATTEMPTS
+            {
                 let live = placed.alive.iter().filter(|&&a| a).count();
                 return Err(invalid(
                     "count",
                     p.count,
                     format!(
                         "only {live} obstacles fit the box with these keep_clear_m and min_gap_m{} \
-                         ({budget} draws)",
+                         ({attempts} draws)",
                         if path.is_some() {
                             " beside a path of clearance_m"
                         } else {
@@ -1890,12 +1903,17 @@ mod scatter {
                     ),
                 ));
             }
+            attempts += 1;
+            *drawn += 1;
             let c = draw(p, rng)?;
             let off_path = path
                 .is_none_or(|(grid, on_path)| grid.covered_by(&c.obstacle, |cell| !on_path[cell]));
             if off_path && fits(p, around, placed, &c) {
                 placed.add(c);
                 done += 1;
+                misses = 0;
+            } else {
+                misses += 1;
             }
         }
         Ok(())
@@ -1936,7 +1954,8 @@ mod scatter {
             buckets: Buckets::new(p.box_min, p.box_max, 2.0 * max_radius + p.min_gap_m),
             max_radius,
         };
-        place(p, around, &mut rng, &mut placed, p.count, None)?;
+        let mut drawn = 0;
+        place(p, around, &mut rng, &mut placed, p.count, None, &mut drawn)?;
         let opened = open_path(p, &grid, around, &mut placed)?;
         let moved = opened.removed;
         place(
@@ -1946,6 +1965,7 @@ mod scatter {
             &mut placed,
             moved,
             Some((&grid, &opened.on_path)),
+            &mut drawn,
         )?;
         let obstacles = placed
             .candidates

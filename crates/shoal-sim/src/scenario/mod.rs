@@ -1108,8 +1108,12 @@ pub const WORLD_STREAM: u64 = 4;
 
 /// A `world.field` gives up after this many failed placements in a row...
 const MAX_FIELD_MISSES: usize = 100_000;
-/// ... or this many attempts per cylinder in all.
+/// ... or this many attempts per cylinder in all...
 const MAX_FIELD_ATTEMPTS_PER_OBSTACLE: usize = 1000;
+/// ... or this many attempts in all (under half a second): a box filled close to the densest
+/// random packing still takes a cylinder now and then, so neither bound above ends the search
+/// soon (50 000 cylinders where 42 000 fit took 16 million draws, 5 s, to an error).
+pub const MAX_FIELD_ATTEMPTS: usize = 1_000_000;
 
 fn generate_field(
     c: &Checker<'_>,
@@ -1200,13 +1204,18 @@ fn generate_field(
     let mut misses = 0usize;
     while placed.len() < field.count {
         attempts += 1;
-        if misses > MAX_FIELD_MISSES || attempts > MAX_FIELD_ATTEMPTS_PER_OBSTACLE * field.count {
+        if misses > MAX_FIELD_MISSES
+            || attempts > MAX_FIELD_ATTEMPTS_PER_OBSTACLE * field.count
+            || attempts > MAX_FIELD_ATTEMPTS
+        {
             return Err(c.invalid(
                 "world.field.count",
                 field.count,
                 format!(
-                    "only {} cylinders fit the box with these keep_clear and min_gap",
-                    placed.len()
+                    "only {} cylinders fit the box with these keep_clear and min_gap (in {} \
+                     draws)",
+                    placed.len(),
+                    attempts - 1
                 ),
             ));
         }
