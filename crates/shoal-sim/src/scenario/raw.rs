@@ -76,7 +76,9 @@ pub struct RawScenario {
     /// The ocean current.
     #[serde(default)]
     pub current: RawCurrent,
-    /// A vehicle with no admissible heading (or stuck) for this long ends the run, s.
+    /// A vehicle with no admissible heading (or stuck) for this long ends the run, s. Longer
+    /// than a vehicle needs to turn round at its minimum speed (the REMUS 100: about 240 s), so
+    /// that a vehicle still turning out of a pocket is not counted as stuck.
     #[serde(default = "default_trapped_after")]
     pub trapped_after_s: f64,
     /// Parameters of the baselines, by algorithm name (`apf: (k_rep: 3000.0)`): read by whoever
@@ -86,7 +88,7 @@ pub struct RawScenario {
 }
 
 fn default_trapped_after() -> f64 {
-    30.0
+    300.0
 }
 
 /// Update rates, Hz.
