@@ -79,6 +79,12 @@ pub const MAX_PLACEMENT_ATTEMPTS: usize = 1_000_000;
 /// Placement attempts that fail in a row before a scattering generator reports that the
 /// obstacles do not fit (the box is as full as it gets).
 pub const MAX_PLACEMENT_MISSES: usize = 100_000;
+/// The work of the placement in all, in checks (a draw, a start or listed obstacle kept clear
+/// of, a placed obstacle compared with, a path cell looked at), before a scattering generator
+/// reports that the obstacles do not fit: a draw's checks grow with large obstacles among
+/// small ones and with many starts or listed obstacles (10 000 clutter obstacles with
+/// rectangles of up to 360 m took 5 s for their million draws). About half a second.
+pub const MAX_PLACEMENT_CHECKS: usize = 30_000_000;
 /// The path grid's cells per clearance: the cell side is `clearance_m / 6` (coarser only when the
 /// grid would exceed [`MAX_GRID_CELLS`]).
 pub const GRID_CELLS_PER_CLEARANCE: f64 = 6.0;
@@ -1424,7 +1430,16 @@ mod scatter {
     }
 
     /// Whether `c` keeps clear of the starts and goal, the listed obstacles and the placed ones.
-    fn fits(p: &Params, around: &Surroundings<'_>, placed: &Placed, c: &Candidate) -> bool {
+    /// Whether `c` keeps clear of the starts, the goal, the listed and the placed obstacles; adds
+    /// the checks it made to `checks`.
+    fn fits(
+        p: &Params,
+        around: &Surroundings<'_>,
+        placed: &Placed,
+        c: &Candidate,
+        checks: &mut usize,
+    ) -> bool {
+        *checks += around.starts.len() + 1 + around.listed.len();
         let keep = around
             .starts
             .iter()
@@ -1438,6 +1453,7 @@ mod scatter {
             && placed
                 .buckets
                 .near(c.center, c.radius + placed.max_radius + p.min_gap_m, |id| {
+                    *checks += 1;
                     !placed.alive[id] || {
                         let o = &placed.candidates[id];
                         o.center.distance(c.center) >= o.radius + c.radius + p.min_gap_m
@@ -1510,6 +1526,18 @@ mod scatter {
 
         /// Calls `f` with every cell whose centre is closer than `reach` to `o`; stops when it
         /// returns `false`.
+        /// How many cells [`Grid::covered_by`] looks at for `o` (at most).
+        fn footprint(&self, o: &Obstacle) -> usize {
+            let (lo, hi) = o.bounds();
+            let side = (hi - lo + DVec2::splat(2.0 * self.reach)) / self.cell + DVec2::splat(2.0);
+            let cells = side.x.min(self.nx as f64) * side.y.min(self.ny as f64);
+            if cells.is_finite() {
+                cells as usize
+            } else {
+                self.nx * self.ny
+            }
+        }
+
         fn covered_by(&self, o: &Obstacle, mut f: impl FnMut(usize) -> bool) -> bool {
             let (lo, hi) = o.bounds();
             let r = DVec2::splat(self.reach);
@@ -1868,8 +1896,8 @@ mod scatter {
 
     /// Draws until `placed` holds `target` live obstacles that fit (and cover no cell of
     /// `on_path`, when given): at most [`PLACEMENT_ATTEMPTS_PER_OBSTACLE`] draws per obstacle,
-    /// [`MAX_PLACEMENT_MISSES`] failed draws in a row, and [`MAX_PLACEMENT_ATTEMPTS`] in all,
-    /// counted in `drawn` across calls.
+    /// [`MAX_PLACEMENT_MISSES`] failed draws in a row, [`MAX_PLACEMENT_ATTEMPTS`] draws and
+    /// [`MAX_PLACEMENT_CHECKS`] checks in all, counted in `drawn` (draws, checks) across calls.
     fn place(
         p: &Params,
         around: &Surroundings<'_>,
@@ -1877,7 +1905,7 @@ mod scatter {
         placed: &mut Placed,
         wanted: usize,
         path: Option<(&Grid, &[bool])>,
-        drawn: &mut usize,
+        drawn: &mut (usize, usize),
     ) -> Result<(), GeneratorError> {
         let budget = PLACEMENT_ATTEMPTS_PER_OBSTACLE.saturating_mul(wanted.max(1));
         let mut done = 0;
@@ -1886,7 +1914,8 @@ mod scatter {
         while done < wanted {
             if attempts >= budget
                 || misses >= MAX_PLACEMENT_MISSES
-                || *drawn >= MAX_PLACEMENT_ATTEMPTS
+                || drawn.0 >= MAX_PLACEMENT_ATTEMPTS
+                || drawn.1 >= MAX_PLACEMENT_CHECKS
             {
                 let live = placed.alive.iter().filter(|&&a| a).count();
                 return Err(invalid(
@@ -1904,11 +1933,14 @@ mod scatter {
                 ));
             }
             attempts += 1;
-            *drawn += 1;
+            drawn.0 += 1;
+            drawn.1 += 1;
             let c = draw(p, rng)?;
-            let off_path = path
-                .is_none_or(|(grid, on_path)| grid.covered_by(&c.obstacle, |cell| !on_path[cell]));
-            if off_path && fits(p, around, placed, &c) {
+            let off_path = path.is_none_or(|(grid, on_path)| {
+                drawn.1 += grid.footprint(&c.obstacle);
+                grid.covered_by(&c.obstacle, |cell| !on_path[cell])
+            });
+            if off_path && fits(p, around, placed, &c, &mut drawn.1) {
                 placed.add(c);
                 done += 1;
                 misses = 0;
@@ -1954,7 +1986,7 @@ mod scatter {
             buckets: Buckets::new(p.box_min, p.box_max, 2.0 * max_radius + p.min_gap_m),
             max_radius,
         };
-        let mut drawn = 0;
+        let mut drawn = (0, 0);
         place(p, around, &mut rng, &mut placed, p.count, None, &mut drawn)?;
         let opened = open_path(p, &grid, around, &mut placed)?;
         let moved = opened.removed;

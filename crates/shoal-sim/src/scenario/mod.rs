@@ -157,6 +157,20 @@ fn valid_start(x: f64, y: f64, heading_deg: f64) -> bool {
     within_working_range(DVec2::new(x, y)) && heading_deg.is_finite() && heading_deg.abs() <= 3600.0
 }
 
+/// A text as an error message shows it: quoted, a long one by its start and its length (a
+/// name the file mangled into thousands of characters).
+fn text_value(text: &str) -> String {
+    const SHOWN: usize = 40;
+    match text.char_indices().nth(SHOWN) {
+        None => format!("{text:?}"),
+        Some((cut, _)) => format!(
+            "{:?}... ({} characters)",
+            &text[..cut],
+            text.chars().count()
+        ),
+    }
+}
+
 /// A number as an error message shows it: plainly, or in scientific notation when it would
 /// take more than a dozen digits.
 fn compact(value: f64) -> String {
@@ -594,7 +608,7 @@ impl Scenario {
         {
             return Err(c.invalid(
                 "name",
-                format!("{:?}", raw.name),
+                text_value(&raw.name),
                 "must be non-empty letters, digits, '-' or '_'",
             ));
         }
@@ -1114,6 +1128,11 @@ const MAX_FIELD_ATTEMPTS_PER_OBSTACLE: usize = 1000;
 /// random packing still takes a cylinder now and then, so neither bound above ends the search
 /// soon (50 000 cylinders where 42 000 fit took 16 million draws, 5 s, to an error).
 pub const MAX_FIELD_ATTEMPTS: usize = 1_000_000;
+/// ... or this much work in all, in checks (a draw, a start, the goal or a listed obstacle kept
+/// clear of, a placed cylinder compared with): a draw compares with every cylinder in the
+/// neighbouring cells of a grid as wide as the largest, so small cylinders among large ones, or
+/// many listed obstacles, make each draw dear.
+pub const MAX_FIELD_CHECKS: usize = 30_000_000;
 
 fn generate_field(
     c: &Checker<'_>,
@@ -1202,11 +1221,13 @@ fn generate_field(
     // gets at this density), or after a budget in all: either way the work is bounded.
     let mut attempts = 0usize;
     let mut misses = 0usize;
+    let mut checks = 0usize;
     while placed.len() < field.count {
         attempts += 1;
         if misses > MAX_FIELD_MISSES
             || attempts > MAX_FIELD_ATTEMPTS_PER_OBSTACLE * field.count
             || attempts > MAX_FIELD_ATTEMPTS
+            || checks > MAX_FIELD_CHECKS
         {
             return Err(c.invalid(
                 "world.field.count",
@@ -1229,6 +1250,7 @@ fn generate_field(
             r_lo
         };
         let (ci, cj) = cell_of(center);
+        checks += 1 + keep_clear.len() + existing.len();
         let clear = keep_clear
             .iter()
             .all(|p| p.distance(center) >= radius + field.keep_clear)
@@ -1236,6 +1258,7 @@ fn generate_field(
                 (cj - 1..=cj + 1).all(|j| {
                     grid.get(&(i, j)).is_none_or(|ids| {
                         ids.iter().all(|&k| {
+                            checks += 1;
                             let (q, r) = placed[k];
                             q.distance(center) >= r + radius + field.min_gap
                         })
