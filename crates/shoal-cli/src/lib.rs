@@ -3,6 +3,8 @@
 //! algorithms beside the built-ins (`App::with_algorithms(..).run()`). Library errors become
 //! one readable message and an exit code here, and only here. It names concrete baselines only
 //! in `algorithms.rs`.
+// Nothing read from a user's files may panic: a failure is an error that says where.
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
 /// Prints a line to stdout, like `println!`, but a closed pipe (`shoal sweep ... | head`) is not
 /// an error worth a panic: the reader has what it wanted.

@@ -2,6 +2,8 @@
 //! and seeds, shards, resumable `runs.jsonl` records and the statistics of their summaries. It
 //! builds on shoal-sim and is handed its algorithms ([`shoal_sim::Algorithms`]); it knows no
 //! concrete pilot, draws no picture and prints nothing (the CLI does both).
+// Nothing read from a user's files may panic: a failure is an error that says where.
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
 pub mod plan;
 pub mod runner;
