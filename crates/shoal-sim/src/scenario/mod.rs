@@ -497,12 +497,14 @@ impl Scenario {
     /// Parses RON text into the file's types; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<RawScenario, ScenarioError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        ron::from_str(text).map_err(|e| ScenarioError::Parse {
-            origin: origin.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: e.code.to_string(),
-        })
+        ron::from_str(text)
+            .map(raw::with_wide_numbers)
+            .map_err(|e| ScenarioError::Parse {
+                origin: origin.to_string(),
+                line: e.span.start.line,
+                column: e.span.start.col,
+                message: e.code.to_string(),
+            })
     }
 
     /// Parses and validates RON text; `origin` names it in errors (a path, or `<memory>`).

@@ -104,16 +104,18 @@ pub fn apply(raw: &RawScenario, o: &Override) -> Result<RawScenario, OverrideErr
         .value()
         .map_err(|e| err(format!("internal: {e}")))?;
     let (spliced, old) = splice(&text, &tree, &path, &o.value).map_err(err)?;
-    ron::from_str::<RawScenario>(&spliced).map_err(|e| {
-        let whole = |t: &str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
-        match old {
-            Some(old) if whole(&old) && !whole(&o.value) => {
-                err(format!("a whole number >= 0 is expected (it was {old})"))
+    ron::from_str::<RawScenario>(&spliced)
+        .map(super::raw::with_wide_numbers)
+        .map_err(|e| {
+            let whole = |t: &str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
+            match old {
+                Some(old) if whole(&old) && !whole(&o.value) => {
+                    err(format!("a whole number >= 0 is expected (it was {old})"))
+                }
+                Some(old) => err(format!("{} (it was `{old}`)", e.code)),
+                None => err(e.code.to_string()),
             }
-            Some(old) => err(format!("{} (it was `{old}`)", e.code)),
-            None => err(e.code.to_string()),
-        }
-    })
+        })
 }
 
 /// `raw` with every override applied in order.

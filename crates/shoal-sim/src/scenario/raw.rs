@@ -87,6 +87,50 @@ pub struct RawScenario {
     pub baselines: std::collections::BTreeMap<String, ron::Value>,
 }
 
+/// `raw` with every number of its untyped values (`baselines`) in one form per value: a float
+/// as an `f64`, a whole number as a `u64` (or an `i64` below 0). RON reads a float as an `f32`
+/// when that holds it exactly, and writes an `f32` by its shortest `f32` digits, which may read
+/// back as another `f64` (18446744073709551616 was written `1.8446744e19`, read back as
+/// 18446744000000000000); and it reads a whole number into the smallest type that holds it,
+/// so `-0` was an `i8` and read back from its text `0` a `u8`. In this form the canonical text
+/// reads back to the same values.
+pub fn with_wide_numbers(mut raw: RawScenario) -> RawScenario {
+    fn widen(value: &mut ron::Value) {
+        use ron::value::{F64, Number};
+        let whole = |n: i64| u64::try_from(n).map_or(Number::I64(n), Number::U64);
+        match value {
+            ron::Value::Number(n) => {
+                *n = match *n {
+                    Number::F32(x) => Number::F64(F64::new(f64::from(x.get()))),
+                    Number::I8(v) => whole(i64::from(v)),
+                    Number::I16(v) => whole(i64::from(v)),
+                    Number::I32(v) => whole(i64::from(v)),
+                    Number::I64(v) => whole(v),
+                    Number::U8(v) => Number::U64(u64::from(v)),
+                    Number::U16(v) => Number::U64(u64::from(v)),
+                    Number::U32(v) => Number::U64(u64::from(v)),
+                    other => other,
+                };
+            }
+            ron::Value::Map(map) => {
+                *map = std::mem::take(map)
+                    .into_iter()
+                    .map(|(mut k, mut v)| {
+                        widen(&mut k);
+                        widen(&mut v);
+                        (k, v)
+                    })
+                    .collect();
+            }
+            ron::Value::Seq(items) => items.iter_mut().for_each(widen),
+            ron::Value::Option(Some(inner)) => widen(inner),
+            _ => {}
+        }
+    }
+    raw.baselines.values_mut().for_each(widen);
+    raw
+}
+
 fn default_trapped_after() -> f64 {
     300.0
 }

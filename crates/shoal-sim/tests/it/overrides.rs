@@ -237,3 +237,27 @@ proptest! {
         prop_assert_eq!(back, r);
     }
 }
+
+/// Untyped numbers (the `baselines` table) keep their value and form through the canonical
+/// text: RON read 2^64 as an `f32` and wrote it as `1.8446744e19`, another number, and `-0` as
+/// an `i8` that read back as a `u8` (found by fuzzing).
+#[test]
+fn baseline_numbers_keep_their_value_through_the_canonical_text() {
+    let text = std::fs::read_to_string(scenario_path("single-discrete"))
+        .unwrap()
+        .replacen(
+            "name:",
+            "baselines: {\"rrt\": (step: 18446744073709551616, bias: 1.5, \
+             list: [Some(0.1), 3.0e38, -0, -7, 300])},\n    name:",
+            1,
+        );
+    let raw = Scenario::parse(&text, "t.ron").unwrap();
+    let back = Scenario::parse(&canonical_ron(&raw), "t.ron").unwrap();
+    assert_eq!(back.baselines, raw.baselines);
+    let step = |r: &RawScenario| format!("{:?}", r.baselines["rrt"]);
+    assert!(
+        step(&raw).contains("1.8446744073709552e19"),
+        "{}",
+        step(&raw)
+    );
+}
