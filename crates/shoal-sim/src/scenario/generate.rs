@@ -73,9 +73,11 @@ pub const CHANNEL_ATTEMPTS: usize = 64;
 /// Placement attempts per obstacle before a scattering generator reports that they do not fit.
 pub const PLACEMENT_ATTEMPTS_PER_OBSTACLE: usize = 1000;
 /// Placement attempts in all (the first placement and the re-placement beside the path
-/// together) before a scattering generator reports that the obstacles do not fit: about half
-/// a second (4096 obstacles in a box that holds 88 took 4 million draws, 3 s, to an error).
-pub const MAX_PLACEMENT_ATTEMPTS: usize = 1_000_000;
+/// together) before a scattering generator reports that the obstacles do not fit: under half a
+/// second, a rock's draw being the dearest (4096 obstacles in a box that holds 88 took 4
+/// million draws, 3 s, to an error). 30 per obstacle at the most obstacles, where a sparse field
+/// needs one or two.
+pub const MAX_PLACEMENT_ATTEMPTS: usize = 300_000;
 /// Placement attempts that fail in a row before a scattering generator reports that the
 /// obstacles do not fit (the box is as full as it gets).
 pub const MAX_PLACEMENT_MISSES: usize = 100_000;

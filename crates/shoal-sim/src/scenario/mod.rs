@@ -39,6 +39,10 @@ pub const MIN_DYNAMICS_HZ: f64 = 10.0;
 pub const MAX_DYNAMICS_HZ: f64 = 1000.0;
 /// The most dynamics steps a run takes (duration × dynamics rate).
 pub const MAX_STEPS: f64 = 1e8;
+/// The most sonar beams (sectors × beams per sector): a ping's returns are clustered and split
+/// against the ping's free beams, work that grows with the square of the beams (65 536 beams on
+/// one cylinder took 1.6 s a ping).
+pub const MAX_SONAR_BEAMS: usize = 4096;
 /// The strongest current a scenario may give, m/s.
 pub const MAX_CURRENT_MPS: f64 = 5.0;
 /// Every coordinate of the world (starts, goal, obstacles, boxes) lies within this of the
@@ -920,6 +924,21 @@ impl Scenario {
             };
             c.invalid(format!("sonar.{field}"), value, reason)
         })?;
+        let beams = s.sectors * s.beams_per_sector;
+        if beams > MAX_SONAR_BEAMS {
+            return Err(c.invalid(
+                "sonar.beams_per_sector",
+                format!(
+                    "{} (with {} sectors: {beams} beams)",
+                    s.beams_per_sector, s.sectors
+                ),
+                format!(
+                    "at most {MAX_SONAR_BEAMS} beams in all: a forward-looking sonar has a few \
+                     hundred (the P900-130 has 512), and the perception's work per ping grows \
+                     with the square of the beams"
+                ),
+            ));
+        }
         let p = raw.perception;
         let perception = PerceptionConfig {
             link_distance: p.link_distance,

@@ -215,6 +215,12 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
         (with("sonar: (sectors: 9223372036854775808),"), "sonar.sectors", "1 to 1024"),
         (with("sonar: (sectors: 1000000000),"), "sonar.sectors", "1 to 1024"),
         (with("sonar: (beams_per_sector: 1000000000),"), "sonar.beams_per_sector", "1 to 64"),
+        // Each count within its limit, but 65 536 beams: 1.6 s a ping on one cylinder.
+        (
+            with("sonar: (sectors: 1024, beams_per_sector: 64),"),
+            "sonar.beams_per_sector",
+            "at most 4096 beams",
+        ),
         (with("sonar: (range: 1e9),"), "sonar.range", "at most 100000 m"),
         (with("sonar: (opening_deg: 400.0),"), "sonar.opening_deg", "(0, 360]"),
         (
