@@ -1,9 +1,12 @@
 //! Integration tests of shoal-sim: the bundled scenarios' acceptance, scenario errors,
-//! determinism, the world generators, and the bundled scenarios in a current.
+//! determinism, the world generators, the bundled scenarios in a current, and the scenario
+//! fuzzing harness.
 
 mod currents;
 mod determinism;
 mod errors;
+mod fuzz;
+mod fuzz_check;
 mod generators;
 mod overrides;
 mod robustness;
