@@ -793,7 +793,27 @@ impl Scenario {
                         START_RANGE,
                     ));
                 }
-                None => virtual_target(&leader_start, &formation.slots()[slot]),
+                None => {
+                    let at = virtual_target(&leader_start, &formation.slots()[slot]);
+                    if !within_working_range(at.position) {
+                        // A slot far beyond the working range (a formation distance of 1.8e19
+                        // m) put the follower there, and the run ended at its first step.
+                        return Err(c.invalid(
+                            format!("vehicles[{i}].start"),
+                            format!(
+                                "none (its slot in formation {} is at ({}, {}))",
+                                formation_value(&raw.formation),
+                                compact(at.position.x),
+                                compact(at.position.y)
+                            ),
+                            format!(
+                                "a follower without a start starts at its slot, which must lie \
+                                 within ±{MAX_COORDINATE_M:e} m (the working range)"
+                            ),
+                        ));
+                    }
+                    at
+                }
             };
             vehicles.push(VehicleSpec {
                 id: vehicles.len(),
