@@ -60,24 +60,30 @@ impl Observer for WithProgress<'_, '_> {
 
 /// One finished run.
 pub(crate) struct Finished {
+    /// Its figures, with a thinned copy of the frames.
     pub(crate) recording: Recording,
     pub(crate) metrics: Metrics,
+    /// Its `trajectory.csv`, written as it ran, waiting to be moved into place.
+    pub(crate) trajectory: output::Staged,
 }
 
-/// Runs `algorithm` on `scenario`; `timed` keeps the wall-clock figures in its metrics.
+/// Runs `algorithm` on `scenario`, writing its trajectory into `dir` as it goes; `timed` keeps
+/// the wall-clock figures in its metrics.
 pub(crate) fn simulate(
     algorithms: &dyn Algorithms,
     scenario: &Scenario,
     algorithm: &str,
     progress: bool,
     timed: bool,
+    dir: &Path,
 ) -> Result<Finished, Failure> {
     let built = algorithms
         .build(algorithm, scenario)
         .map_err(Failure::input)?;
     let mut sim = Simulation::new(scenario, built.pilots)
         .map_err(|e| Failure::input(format!("{}: {e}", scenario.name)))?;
-    let mut recorder = Recorder::new(scenario);
+    let mut stream = output::TrajectoryStream::create(dir).map_err(Failure::failed)?;
+    let mut recorder = Recorder::streaming(scenario, &mut stream);
     let bar = if progress {
         ProgressBar::new(scenario.duration_s as u64)
     } else {
@@ -98,21 +104,28 @@ pub(crate) fn simulate(
     }
     let wall = started.elapsed().as_secs_f64();
     let recording = recorder.into_recording();
+    let trajectory = stream.finish().map_err(Failure::failed)?;
     let mut metrics = Metrics::new(scenario, algorithm, &recording, timed.then_some(wall));
     metrics.provenance.parameters = built.parameters;
-    Ok(Finished { recording, metrics })
+    Ok(Finished {
+        recording,
+        metrics,
+        trajectory,
+    })
 }
 
-/// Writes the four files of a run into `dir`, as one set (see [`output::FileSet`]).
+/// Writes the four files of a run into `dir`, as one set (see [`output::FileSet`]):
+/// `trajectory` already written as the run went.
 pub(crate) fn write_run(
     dir: &Path,
     scenario: &Scenario,
     algorithm: &str,
     recording: &Recording,
     metrics: &Metrics,
+    trajectory: output::Staged,
 ) -> Result<(), String> {
     let mut files = output::FileSet::default();
-    files.add("trajectory.csv", output::trajectory_csv(recording)?);
+    files.add_staged(trajectory);
     files.add("metrics.json", output::metrics_json(metrics)?);
     let scene = shoal_report::SceneOptions {
         algorithm: algorithm.to_string(),
@@ -155,8 +168,16 @@ pub(crate) fn run(
         .map_err(Failure::input)?;
     let dir = out.unwrap_or_else(|| Path::new("runs").join(&scenario.name));
     let _lock = claim_out_dir(&dir)?;
-    let run = simulate(algorithms, &scenario, algorithm, true, timed)?;
-    write_run(&dir, &scenario, algorithm, &run.recording, &run.metrics).map_err(Failure::failed)?;
+    let run = simulate(algorithms, &scenario, algorithm, true, timed, &dir)?;
+    write_run(
+        &dir,
+        &scenario,
+        algorithm,
+        &run.recording,
+        &run.metrics,
+        run.trajectory,
+    )
+    .map_err(Failure::failed)?;
     say!("{}", shoal_report::summary_table(&run.metrics));
     say!(
         "wrote {}/{{trajectory.csv, metrics.json, figure.svg, deviation.svg}}",
@@ -204,7 +225,10 @@ pub(crate) fn compare(
     let results: Vec<Result<Finished, Failure>> = std::thread::scope(|scope| {
         let handles: Vec<_> = names
             .iter()
-            .map(|a| scope.spawn(|| simulate(algorithms, &scenario, a, false, timed)))
+            .map(|a| {
+                let (scenario, folder) = (&scenario, dir.join(a));
+                scope.spawn(move || simulate(algorithms, scenario, a, false, timed, &folder))
+            })
             .collect();
         handles
             .into_iter()
@@ -231,6 +255,7 @@ pub(crate) fn compare(
             algorithm,
             &run.recording,
             &run.metrics,
+            run.trajectory,
         )
         .map_err(Failure::failed)?;
         metrics.push(run.metrics);

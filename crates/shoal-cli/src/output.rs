@@ -6,10 +6,11 @@
 
 use std::fmt::Write as _;
 use std::fs;
-use std::io::Write as _;
+use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
-use shoal_sim::{Metrics, Recording};
+use shoal_sim::record::FrameSink;
+use shoal_sim::{Frame, Metrics, Recording};
 
 /// Writes `contents` to `path` atomically (write a sibling temporary file, then rename).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
@@ -71,6 +72,8 @@ pub fn clean_stale_temporaries(dir: &Path) {
 #[derive(Debug, Default)]
 pub struct FileSet {
     files: Vec<(String, Vec<u8>)>,
+    /// Files already on disk under their temporary name (a streamed trajectory).
+    staged: Vec<Staged>,
 }
 
 impl FileSet {
@@ -79,12 +82,16 @@ impl FileSet {
         self.files.push((name.to_string(), contents));
     }
 
+    /// Adds a file of the set that was written as the run went ([`TrajectoryStream`]).
+    pub fn add_staged(&mut self, staged: Staged) {
+        self.staged.push(staged);
+    }
+
     /// Writes the set into `dir`. On an error nothing of the set is in place (the folder's
     /// earlier files stay as they were) unless the error came while renaming.
-    pub fn commit(self, dir: &Path) -> Result<(), String> {
+    pub fn commit(mut self, dir: &Path) -> Result<(), String> {
         fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         clean_stale_temporaries(dir);
-        let mut staged = Vec::with_capacity(self.files.len());
         for (name, contents) in &self.files {
             let tmp = temporary(dir, name);
             let written = (|| {
@@ -92,19 +99,129 @@ impl FileSet {
                 file.write_all(contents)?;
                 file.sync_all()
             })();
-            staged.push(tmp);
+            // Staged at once, so that a failure removes it with the others.
+            self.staged.push(Staged {
+                name: name.clone(),
+                tmp: Some(tmp),
+            });
             if let Err(e) = written {
-                for t in &staged {
-                    let _ = fs::remove_file(t);
-                }
                 return Err(format!("cannot write {}: {e}", dir.join(name).display()));
             }
         }
-        for ((name, _), tmp) in self.files.iter().zip(&staged) {
-            fs::rename(tmp, dir.join(name))
-                .map_err(|e| format!("cannot write {}: {e}", dir.join(name).display()))?;
+        for staged in &mut self.staged {
+            let target = dir.join(&staged.name);
+            if let Some(tmp) = &staged.tmp {
+                fs::rename(tmp, &target)
+                    .map_err(|e| format!("cannot write {}: {e}", target.display()))?;
+            }
+            // In place: nothing to remove any more.
+            staged.tmp = None;
         }
         Ok(())
+    }
+}
+
+/// A file of a set on disk under its temporary name, removed if the set is never committed.
+#[derive(Debug)]
+pub struct Staged {
+    name: String,
+    /// Its temporary path, until it is renamed into place.
+    tmp: Option<PathBuf>,
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let Some(tmp) = &self.tmp {
+            let _ = fs::remove_file(tmp);
+        }
+    }
+}
+
+/// `trajectory.csv` written as the run goes, so that a run's memory does not grow with its
+/// duration: a temporary file in the run's folder, renamed into place with the rest of the set
+/// ([`FileSet::add_staged`]) or removed if the set is not written.
+pub struct TrajectoryStream {
+    writer: Option<csv::Writer<BufWriter<fs::File>>>,
+    tmp: PathBuf,
+    error: Option<String>,
+}
+
+impl TrajectoryStream {
+    /// Starts `dir/trajectory.csv` (the folder is made if missing) with its header.
+    pub fn create(dir: &Path) -> Result<Self, String> {
+        fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let tmp = temporary(dir, "trajectory.csv");
+        let target = dir.join("trajectory.csv");
+        let file = fs::File::create(&tmp)
+            .map_err(|e| format!("cannot write {}: {e}", target.display()))?;
+        let mut writer = csv::Writer::from_writer(BufWriter::new(file));
+        let mut stream = Self {
+            writer: None,
+            tmp,
+            error: None,
+        };
+        writer
+            .write_record(TRAJECTORY_HEADER)
+            .map_err(|e| format!("cannot write {}: {e}", target.display()))?;
+        stream.writer = Some(writer);
+        Ok(stream)
+    }
+
+    /// Ends the file: everything on disk, or the first error met while writing.
+    pub fn finish(mut self) -> Result<Staged, String> {
+        let target = self
+            .tmp
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("trajectory.csv");
+        if let Some(e) = self.error.take() {
+            return Err(format!("cannot write {}: {e}", target.display()));
+        }
+        let writer = self.writer.take();
+        let synced = (|| -> Result<(), String> {
+            let Some(writer) = writer else {
+                return Ok(());
+            };
+            let file = writer
+                .into_inner()
+                .map_err(|e| e.to_string())?
+                .into_inner()
+                .map_err(|e| e.to_string())?;
+            file.sync_all().map_err(|e| e.to_string())
+        })();
+        synced.map_err(|e| format!("cannot write {}: {e}", target.display()))?;
+        Ok(Staged {
+            name: "trajectory.csv".to_string(),
+            tmp: Some(std::mem::take(&mut self.tmp)),
+        })
+    }
+}
+
+impl FrameSink for TrajectoryStream {
+    fn frame(&mut self, frame: &Frame) {
+        if self.error.is_some() {
+            return;
+        }
+        if let Some(writer) = self.writer.as_mut()
+            && let Err(e) = write_frame_rows(writer, frame)
+        {
+            self.error = Some(e.to_string());
+        }
+    }
+}
+
+impl Drop for TrajectoryStream {
+    fn drop(&mut self) {
+        // Not finished (the run failed): no half file is left behind. `finish` empties the
+        // path, and removing an empty path does nothing.
+        if !self.tmp.as_os_str().is_empty() {
+            self.writer = None;
+            let _ = fs::remove_file(&self.tmp);
+            // And the folder, if the stream made it and nothing else is in it.
+            if let Some(dir) = self.tmp.parent() {
+                let _ = fs::remove_dir(dir);
+            }
+        }
     }
 }
 
@@ -179,55 +296,67 @@ impl Drop for OutLock {
     }
 }
 
+/// The columns of `trajectory.csv`.
+const TRAJECTORY_HEADER: [&str; 12] = [
+    "t",
+    "id",
+    "role",
+    "x",
+    "y",
+    "psi",
+    "u",
+    "v",
+    "r",
+    "behaviour",
+    "formation",
+    "delta",
+];
+
 /// `trajectory.csv`: one row per vehicle per recorded frame.
 pub fn trajectory_csv(recording: &Recording) -> Result<Vec<u8>, String> {
     let mut writer = csv::Writer::from_writer(Vec::new());
-    let header = [
-        "t",
-        "id",
-        "role",
-        "x",
-        "y",
-        "psi",
-        "u",
-        "v",
-        "r",
-        "behaviour",
-        "formation",
-        "delta",
-    ];
-    writer.write_record(header).map_err(|e| e.to_string())?;
-    let mut cell = String::new();
+    writer
+        .write_record(TRAJECTORY_HEADER)
+        .map_err(|e| e.to_string())?;
     for frame in &recording.frames {
-        let formation = frame
-            .formation
-            .map(|k| format!("{k:?}").to_lowercase())
-            .unwrap_or_default();
-        let delta = frame.delta.map(|d| format!("{d:.4}")).unwrap_or_default();
-        for v in &frame.vehicles {
-            let mut record: Vec<String> = Vec::with_capacity(header.len());
-            cell.clear();
-            let _ = write!(cell, "{:.2}", frame.time_s);
-            record.push(cell.clone());
-            record.push(v.id.to_string());
-            record.push(v.role.name().to_string());
-            for value in [
-                v.pose.position.x,
-                v.pose.position.y,
-                v.pose.heading,
-                v.nu.u,
-                v.nu.v,
-                v.nu.r,
-            ] {
-                record.push(format!("{value:.4}"));
-            }
-            record.push(v.behavior.name().to_string());
-            record.push(formation.clone());
-            record.push(delta.clone());
-            writer.write_record(&record).map_err(|e| e.to_string())?;
-        }
+        write_frame_rows(&mut writer, frame).map_err(|e| e.to_string())?;
     }
     writer.into_inner().map_err(|e| e.to_string())
+}
+
+/// The rows of one frame of `trajectory.csv`, one per vehicle.
+fn write_frame_rows<W: std::io::Write>(
+    writer: &mut csv::Writer<W>,
+    frame: &Frame,
+) -> csv::Result<()> {
+    let formation = frame
+        .formation
+        .map(|k| format!("{k:?}").to_lowercase())
+        .unwrap_or_default();
+    let delta = frame.delta.map(|d| format!("{d:.4}")).unwrap_or_default();
+    let mut time = String::new();
+    let _ = write!(time, "{:.2}", frame.time_s);
+    for v in &frame.vehicles {
+        let mut record: Vec<String> = Vec::with_capacity(TRAJECTORY_HEADER.len());
+        record.push(time.clone());
+        record.push(v.id.to_string());
+        record.push(v.role.name().to_string());
+        for value in [
+            v.pose.position.x,
+            v.pose.position.y,
+            v.pose.heading,
+            v.nu.u,
+            v.nu.v,
+            v.nu.r,
+        ] {
+            record.push(format!("{value:.4}"));
+        }
+        record.push(v.behavior.name().to_string());
+        record.push(formation.clone());
+        record.push(delta.clone());
+        writer.write_record(&record)?;
+    }
+    Ok(())
 }
 
 /// `metrics.json`, pretty-printed.

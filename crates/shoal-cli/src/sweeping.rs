@@ -11,7 +11,7 @@ use shoal_sweep::spec::RawAxis;
 use shoal_sweep::summary::{self, METRICS, Rows, Summary};
 use shoal_sweep::{Plan, RawSweep, Shard};
 
-use crate::{Exit, Failure, ScenarioFlags, commands};
+use crate::{Exit, Failure, ScenarioFlags, commands, output};
 
 /// The grid, from flags (on top of, or instead of, a sweep file's).
 #[derive(Debug, Args, Clone, Default)]
@@ -164,19 +164,41 @@ struct KeepRuns {
 }
 
 impl shoal_sweep::RunSink for KeepRuns {
-    fn keep(
-        &self,
-        folder: &str,
+    fn begin(&self, folder: &str) -> Result<Box<dyn shoal_sweep::KeptRun>, String> {
+        let dir = self.dir.join(folder);
+        let stream = output::TrajectoryStream::create(&dir)?;
+        Ok(Box::new(KeptFiles { dir, stream }))
+    }
+}
+
+/// One kept run's folder while it runs: its trajectory written as it goes.
+struct KeptFiles {
+    dir: PathBuf,
+    stream: output::TrajectoryStream,
+}
+
+impl shoal_sim::record::FrameSink for KeptFiles {
+    fn frame(&mut self, frame: &shoal_sim::Frame) {
+        self.stream.frame(frame);
+    }
+}
+
+impl shoal_sweep::KeptRun for KeptFiles {
+    fn finish(
+        self: Box<Self>,
         scenario: &Scenario,
         recording: &Recording,
         metrics: &Metrics,
     ) -> Result<(), String> {
+        let Self { dir, stream } = *self;
+        let trajectory = stream.finish()?;
         commands::write_run(
-            &self.dir.join(folder),
+            &dir,
             scenario,
             &metrics.algorithm,
             recording,
             metrics,
+            trajectory,
         )
     }
 }

@@ -1,6 +1,8 @@
 //! The recorder: an observer that keeps the frames at the recording rate and the running figures
 //! every tick (path length, heading change, clearance, inter-vehicle distances, formation
 //! deviation and switches, recovery episodes, decision times). Metrics are computed from it.
+//! A streaming recorder hands every frame to a [`FrameSink`] (a file being written) and keeps only
+//! a thinned copy, so its memory does not grow with the run's duration.
 
 use shoal_behavior::BehaviorKind;
 use shoal_behavior::formation::{FormationKind, RecoveryTracker, deviation};
@@ -98,8 +100,31 @@ pub struct Recording {
     pub outcome: Option<Outcome>,
 }
 
+/// How many vehicle states a streaming recorder keeps in memory at most, for figures (about
+/// 20 MB); the paper's scenes record fewer, so their figures show every recorded frame.
+pub const KEPT_SAMPLES: usize = 100_000;
+
+/// Receives every recorded frame as the run goes (in time order, the state at the outcome last):
+/// what a streaming recorder writes to disk instead of keeping.
+pub trait FrameSink {
+    /// Takes one frame. A sink that cannot (a full disk) keeps its error for its owner to read
+    /// after the run; the run goes on.
+    fn frame(&mut self, frame: &Frame);
+}
+
+/// Which recorded frames a recorder keeps in [`Recording::frames`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Keep {
+    /// Every one.
+    All,
+    /// None (the running figures only).
+    None,
+    /// At most `at_most` (at least 2), evenly thinned: every `stride`-th recorded frame, the
+    /// stride doubling whenever they would be more.
+    Thinned { at_most: usize, stride: u64 },
+}
+
 /// Records a run of `scenario`.
-#[derive(Debug)]
 pub struct Recorder<'s> {
     scenario: &'s Scenario,
     recording: Recording,
@@ -112,8 +137,25 @@ pub struct Recorder<'s> {
     scratch: Vec<DVec2>,
     /// The latest recorded frame's time and delta.
     last_delta: Option<(f64, f64)>,
-    /// Whether frames are kept (not for runs that only need their metrics).
-    keep_frames: bool,
+    /// Which frames are kept.
+    keep: Keep,
+    /// Frames recorded so far (kept or not).
+    recorded: u64,
+    /// The latest recorded frame's time.
+    last_recorded_s: Option<f64>,
+    /// Where every frame goes as well, for a streaming recorder.
+    sink: Option<&'s mut dyn FrameSink>,
+}
+
+impl std::fmt::Debug for Recorder<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recorder")
+            .field("scenario", &self.scenario.name)
+            .field("keep", &self.keep)
+            .field("recorded", &self.recorded)
+            .field("streaming", &self.sink.is_some())
+            .finish_non_exhaustive()
+    }
 }
 
 impl<'s> Recorder<'s> {
@@ -150,7 +192,10 @@ impl<'s> Recorder<'s> {
             positions: Vec::new(),
             scratch: Vec::new(),
             last_delta: None,
-            keep_frames: true,
+            keep: Keep::All,
+            recorded: 0,
+            last_recorded_s: None,
+            sink: None,
         }
     }
 
@@ -158,8 +203,69 @@ impl<'s> Recorder<'s> {
     /// metrics alone (a sweep), in memory that does not grow with the duration.
     pub fn without_frames(scenario: &'s Scenario) -> Self {
         Self {
-            keep_frames: false,
+            keep: Keep::None,
             ..Self::new(scenario)
+        }
+    }
+
+    /// A streaming recorder: every frame goes to `sink` as it is recorded, and
+    /// [`Recording::frames`] keeps a thinned copy for figures, at most [`KEPT_SAMPLES`] vehicle
+    /// states (see [`Recorder::keeping_at_most`]). Its memory does not grow with the duration;
+    /// the running figures, and so the metrics, are those of [`Recorder::new`] to the bit.
+    pub fn streaming(scenario: &'s Scenario, sink: &'s mut dyn FrameSink) -> Self {
+        let frames = KEPT_SAMPLES / scenario.vehicles.len().max(1);
+        Self {
+            sink: Some(sink),
+            ..Self::new(scenario)
+        }
+        .keeping_at_most(frames)
+    }
+
+    /// Keeps at most `frames` frames (at least 2), evenly spaced in time, with the first and
+    /// the state at the outcome: every `s`-th recorded frame, `s` doubling whenever they would
+    /// be more.
+    pub fn keeping_at_most(self, frames: usize) -> Self {
+        Self {
+            keep: Keep::Thinned {
+                at_most: frames.max(2),
+                stride: 1,
+            },
+            ..self
+        }
+    }
+
+    /// Hands `frame` to the sink and keeps it if the recorder keeps that one (`last`: the
+    /// state at the outcome, always kept).
+    fn emit(&mut self, frame: Frame, last: bool) {
+        if let Some(sink) = self.sink.as_deref_mut() {
+            sink.frame(&frame);
+        }
+        let index = self.recorded;
+        self.recorded += 1;
+        self.last_recorded_s = Some(frame.time_s);
+        let frames = &mut self.recording.frames;
+        match &mut self.keep {
+            Keep::All => frames.push(frame),
+            Keep::None => {}
+            Keep::Thinned { at_most, stride } => {
+                if last || index.is_multiple_of(*stride) {
+                    frames.push(frame);
+                }
+                // Kept are the recorded frames 0, s, 2s, ...: every other one of them is the
+                // frames 0, 2s, 4s, ... (the state at the outcome, last, stays). One place is
+                // left for that last state.
+                let room = if last { *at_most } else { *at_most - 1 };
+                while frames.len() > room {
+                    let mut position = 0usize;
+                    let end = frames.len() - usize::from(last);
+                    frames.retain(|_| {
+                        let keep = position >= end || position.is_multiple_of(2);
+                        position += 1;
+                        keep
+                    });
+                    *stride *= 2;
+                }
+            }
         }
     }
 
@@ -241,13 +347,16 @@ impl Observer for Recorder<'_> {
                 }
                 r.recovery_pending = self.recovery.pending().is_some();
             }
-            if self.keep_frames {
-                r.frames.push(Frame {
-                    time_s: tick.time_s,
-                    vehicles: tick.vehicles.to_vec(),
-                    formation,
-                    delta,
-                });
+            if self.keep != Keep::None || self.sink.is_some() {
+                self.emit(
+                    Frame {
+                        time_s: tick.time_s,
+                        vehicles: tick.vehicles.to_vec(),
+                        formation,
+                        delta,
+                    },
+                    false,
+                );
             }
         }
         self.last.clear();
@@ -260,21 +369,33 @@ impl Observer for Recorder<'_> {
         // The state at the outcome is the last frame, on the recording rate or not (a collision
         // between two recorded ticks is shown where it happened). Only the frames gain it: the
         // formation statistics stay on the recording rate.
-        let recorded = self
+        let recorded = self.last_recorded_s == Some(self.last_time_s);
+        let kept = self
             .recording
             .frames
             .last()
             .is_some_and(|f| f.time_s == self.last_time_s);
-        if self.keep_frames && !recorded && !self.last.is_empty() {
+        let wanted = match self.keep {
+            Keep::None => self.sink.is_some() && !recorded,
+            _ => !kept,
+        };
+        if wanted && !self.last.is_empty() {
             let formation = self.last.first().and_then(|l| l.formation);
             let delta =
                 formation_deviation(&mut self.positions, self.scenario, &self.last, formation);
-            self.recording.frames.push(Frame {
+            let frame = Frame {
                 time_s: self.last_time_s,
                 vehicles: self.last.clone(),
                 formation,
                 delta,
-            });
+            };
+            if recorded {
+                // On the rate, written, and thinned away: kept again so that the figures end
+                // where the run did.
+                self.recording.frames.push(frame);
+            } else {
+                self.emit(frame, true);
+            }
         }
     }
 }

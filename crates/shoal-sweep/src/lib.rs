@@ -16,7 +16,7 @@ use std::io::{Read as _, Write as _};
 use std::path::{Path, PathBuf};
 
 pub use plan::{Cell, Plan, PlannedRun};
-pub use runner::{Options, Progress, Report, RunError, RunSink, execute};
+pub use runner::{KeptRun, Options, Progress, Report, RunError, RunSink, execute};
 pub use shard::Shard;
 pub use spec::{RawSweep, Sweep};
 pub use summary::Summary;

@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 use serde::Serialize;
+use shoal_sim::record::FrameSink;
 use shoal_sim::{Algorithms, Metrics, Recorder, Recording, Scenario, Simulation};
 
 use crate::SweepError;
@@ -39,13 +40,20 @@ pub struct RunRecord<'a> {
     pub metrics: &'a Metrics,
 }
 
-/// Receives a finished run's recording when the user asked to keep every run's files
-/// (`--keep-runs`).
+/// Keeps every run's files when the user asked for them (`--keep-runs`).
 pub trait RunSink: Sync {
-    /// Writes the run's files under `folder` (a name made from its id, unique in the sweep).
-    fn keep(
-        &self,
-        folder: &str,
+    /// Starts keeping the run whose files go under `folder` (a name made from its id, unique in
+    /// the sweep): its frames are handed over as the run goes.
+    fn begin(&self, folder: &str) -> Result<Box<dyn KeptRun>, String>;
+}
+
+/// A kept run being written: it takes the frames as they are recorded (so that a long run's
+/// memory does not grow with its duration), then the rest of the run's files.
+pub trait KeptRun: FrameSink {
+    /// Writes the rest of the run's files. `recording` holds a thinned copy of the frames
+    /// (enough for figures); every frame went to [`FrameSink::frame`].
+    fn finish(
+        self: Box<Self>,
         scenario: &Scenario,
         recording: &Recording,
         metrics: &Metrics,
@@ -371,10 +379,10 @@ fn one_run(
     let name = plan.algorithm_of(run);
     let built = algorithms.build(name, &scenario)?;
     let mut sim = Simulation::new(&scenario, built.pilots).map_err(|e| e.to_string())?;
-    let mut recorder = if keep.is_some() {
-        Recorder::new(&scenario)
-    } else {
-        Recorder::without_frames(&scenario)
+    let mut kept = keep.map(|k| k.begin(&folder_name(&run.id))).transpose()?;
+    let mut recorder = match kept.as_deref_mut() {
+        Some(files) => Recorder::streaming(&scenario, files),
+        None => Recorder::without_frames(&scenario),
     };
     let t1 = Instant::now();
     sim.run(&mut recorder);
@@ -397,8 +405,8 @@ fn one_run(
     };
     let mut line = serde_json::to_vec(&record).map_err(|e| e.to_string())?;
     line.push(b'\n');
-    if let Some(sink) = keep {
-        sink.keep(&folder_name(&run.id), &scenario, &recording, &metrics)?;
+    if let Some(files) = kept {
+        files.finish(&scenario, &recording, &metrics)?;
     }
     {
         let mut f = file.lock().unwrap_or_else(|p| p.into_inner());

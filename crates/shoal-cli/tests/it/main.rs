@@ -68,6 +68,22 @@ fn run_writes_the_four_files_with_the_promised_keys() {
     );
     let metrics: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    // Written as the run went, it holds every recorded frame (2 Hz, one vehicle) and ends with
+    // the state at the outcome.
+    let times: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|row| row.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    let sim_time = metrics["sim_time_s"].as_f64().unwrap();
+    assert_eq!(
+        times.len(),
+        (sim_time * 2.0).floor() as usize + 1 + usize::from(sim_time * 2.0 % 1.0 != 0.0)
+    );
+    assert_eq!(
+        format!("{:.2}", times[times.len() - 1]),
+        format!("{sim_time:.2}")
+    );
     for key in [
         "scenario",
         "algorithm",

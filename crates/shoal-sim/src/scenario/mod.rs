@@ -28,9 +28,10 @@ use raw::{RawCurrent, RawFormation, RawObstacle, RawRole, RawScenario};
 pub const MAX_FILE_BYTES: u64 = 16 << 20;
 /// The most vehicles a scenario has (leader and followers).
 pub const MAX_VEHICLES: usize = 1000;
-/// The most vehicle states a run records (duration × record rate × vehicles): each takes
-/// about 130 bytes in memory.
-pub const MAX_RECORDED_SAMPLES: f64 = 8e6;
+/// The most vehicle states a run records (duration × record rate × vehicles): each is a row of
+/// about 90 bytes in `trajectory.csv`, which is written as the run goes (memory does not grow
+/// with the duration), so this bounds the file, at about 9 GB.
+pub const MAX_RECORDED_SAMPLES: f64 = 1e8;
 /// The slowest dynamics rate, Hz: at 10 Hz the fastest vehicle (2.5 m/s through a 5 m/s
 /// current) moves 0.75 m a step, less than its hull's length, and contact is also checked along
 /// each step's way.
@@ -664,7 +665,7 @@ impl Scenario {
                 format!("a scenario has at most {MAX_VEHICLES} vehicles"),
             ));
         }
-        // A run keeps every recorded frame in memory: the frames it can have are bounded.
+        // Every recorded state is a row of trajectory.csv: the file a run can write is bounded.
         let samples = (raw.duration_s * r.record_hz).ceil() * raw.vehicles.len().max(1) as f64;
         if !samples.is_finite() || samples > MAX_RECORDED_SAMPLES {
             return Err(c.invalid(
@@ -672,8 +673,8 @@ impl Scenario {
                 compact(raw.duration_s),
                 format!(
                     "with rates.record_hz = {} and {} vehicles a run would record {} vehicle \
-                     states; at most {MAX_RECORDED_SAMPLES:e} (about 1 GB) are kept: shorten the \
-                     run or lower rates.record_hz",
+                     states; at most {MAX_RECORDED_SAMPLES:e} (about 9 GB of trajectory.csv): \
+                     shorten the run or lower rates.record_hz",
                     r.record_hz,
                     raw.vehicles.len(),
                     compact(samples)

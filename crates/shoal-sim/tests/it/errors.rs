@@ -254,9 +254,18 @@ fn counts_sizes_and_physical_inputs_beyond_their_limits_are_refused() {
         (GOOD.replace("duration_s: 10.0", "duration_s: 1e308"), "duration_s", "steps; at most 1e8"),
         (GOOD.replace("duration_s: 10.0", "duration_s: 1e7"), "duration_s", "steps; at most 1e8"),
         (
-            with("rates: (record_hz: 20.0),").replace("duration_s: 10.0", "duration_s: 1e6"),
+            // 101 vehicles for 1e6 s at 2 Hz: 2e7 steps, 2.02e8 rows of trajectory.csv.
+            GOOD.replace("duration_s: 10.0", "duration_s: 1e6").replace(
+                "vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],\n    formation: Single,\n    \
+                 narrow_formation: Single,",
+                &format!(
+                    "vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0))), {}],\n    \
+                     formation: Inline(spacing: 15.0, followers: 100),\n    narrow_formation: Inline(spacing: 15.0, followers: 100),",
+                    "(role: Follower), ".repeat(100)
+                ),
+            ),
             "duration_s",
-            "states; at most 8e6",
+            "states; at most 1e8 (about 9 GB of trajectory.csv)",
         ),
         (with("rates: (dynamics_hz: 0.001),"), "rates.dynamics_hz", "from 10 to 1000 Hz"),
         (with("rates: (dynamics_hz: 1e9),"), "rates.dynamics_hz", "from 10 to 1000 Hz"),

@@ -9,6 +9,7 @@ mod fuzz;
 mod fuzz_check;
 mod generators;
 mod overrides;
+mod recording;
 mod robustness;
 mod scenarios;
 
