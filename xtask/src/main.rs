@@ -1,8 +1,10 @@
 //! xtask: project chores run as `cargo xtask <task>`: `ci` (what `.ci/run` checks), `tidy`
-//! (the architecture's invariants, also run as ordinary tests) and `paper` (re-runs the paper's
-//! experiments and regenerates `docs/results.md` with its figures).
+//! (the architecture's invariants, also run as ordinary tests), `paper` (re-runs the paper's
+//! experiments and regenerates `docs/results.md` with its figures) and `mutants` (mutation
+//! testing of the geometry and decision crates, not part of `ci`).
 
 mod builds;
+mod mutants;
 mod paper;
 mod tidy;
 
@@ -64,7 +66,11 @@ tasks:
          scenario gives the same files with both (skipped on a CPU without x86-64-v3)
   bench-sweep [RUNS]
          sweep throughput at 1 and 2 jobs (narrow waterway, a random field; RUNS per sweep,
-         default 40), parallel efficiency and per-run setup cost";
+         default 40), parallel efficiency and per-run setup cost
+  mutants [--package NAME]
+         mutation testing (cargo-mutants, one job, no shuffle) of shoal-geom, shoal-formation,
+         shoal-planner and shoal-behavior, or of the one package named; results in
+         target/mutants/<package>/mutants.out (see docs/mutants.md); not part of ci";
 
 fn main() -> ExitCode {
     let task = std::env::args().nth(1).unwrap_or_default();
@@ -89,6 +95,10 @@ fn main() -> ExitCode {
                 Err("bench-sweep: the runs per sweep must be a whole number > 0".to_string())
             }
         },
+        "mutants" => {
+            let args: Vec<String> = std::env::args().skip(2).collect();
+            mutants::mutants(&workspace_root(), &args)
+        }
         "help" | "--help" | "-h" => {
             eprintln!("{USAGE}");
             Ok(())
