@@ -11,10 +11,13 @@ use shoal_geom::DVec2;
 
 use crate::scenario::CommsConfig;
 
+/// One transmission, heard by every other vehicle but those in `missed`.
 #[derive(Debug, Clone)]
-struct InFlight {
+struct Broadcast {
     deliver_at_s: f64,
     message: Message,
+    /// The vehicles that lost it or were out of range, by id (empty when none did).
+    missed: Vec<usize>,
 }
 
 /// Messages in flight and each sender's last transmission.
@@ -22,11 +25,15 @@ struct InFlight {
 pub struct Comms {
     config: CommsConfig,
     last_sent_s: Vec<f64>,
-    /// Per recipient, its messages in the order they were sent. Every message takes the same
-    /// latency, so that is also the order they arrive in, and a delivery looks only at the
-    /// front of its recipient's queue (with one shared queue, each delivery scanned every
-    /// message in flight: cubic in the number of vehicles).
-    in_flight: Vec<VecDeque<InFlight>>,
+    /// Every transmission not yet delivered to every recipient, in the order sent. Every message
+    /// takes the same latency, so that is also the order they arrive in. Each is kept once, not
+    /// once per recipient: with a thousand vehicles, copying each message for each recipient was
+    /// most of a tick.
+    in_flight: VecDeque<Broadcast>,
+    /// The sequence number of `in_flight`'s front.
+    first_seq: u64,
+    /// Per recipient, the sequence number of the first transmission it has not been handed yet.
+    next_seq: Vec<u64>,
     sent: u64,
     lost: u64,
 }
@@ -37,7 +44,9 @@ impl Comms {
         Self {
             config,
             last_sent_s: vec![f64::NEG_INFINITY; vehicles],
-            in_flight: vec![VecDeque::new(); vehicles],
+            in_flight: VecDeque::new(),
+            first_seq: 0,
+            next_seq: vec![0; vehicles],
             sent: 0,
             lost: 0,
         }
@@ -63,42 +72,58 @@ impl Comms {
             return;
         }
         self.last_sent_s[from] = now_s;
-        for to in 0..positions.len() {
-            if to == from {
-                continue;
-            }
-            self.sent += 1;
-            let in_range = self
-                .config
-                .range_m
-                .is_none_or(|r| positions[from].distance(positions[to]) <= r);
-            let lost =
-                self.config.loss_probability > 0.0 && rng.random_bool(self.config.loss_probability);
-            if !in_range || lost {
-                self.lost += 1;
-                continue;
-            }
-            if let Some(queue) = self.in_flight.get_mut(to) {
-                queue.push_back(InFlight {
-                    deliver_at_s: now_s + self.config.latency_s,
-                    message: message.clone(),
-                });
+        let recipients = positions.len().min(self.next_seq.len());
+        let mut missed = Vec::new();
+        // One loss draw per recipient, in id order, whether or not it is in range.
+        if self.config.range_m.is_some() || self.config.loss_probability > 0.0 {
+            for to in 0..recipients {
+                if to == from {
+                    continue;
+                }
+                let in_range = self
+                    .config
+                    .range_m
+                    .is_none_or(|r| positions[from].distance(positions[to]) <= r);
+                let lost = self.config.loss_probability > 0.0
+                    && rng.random_bool(self.config.loss_probability);
+                if !in_range || lost {
+                    missed.push(to);
+                }
             }
         }
+        self.sent += recipients.saturating_sub(usize::from(from < recipients)) as u64;
+        self.lost += missed.len() as u64;
+        self.in_flight.push_back(Broadcast {
+            deliver_at_s: now_s + self.config.latency_s,
+            message,
+            missed,
+        });
     }
 
     /// Moves every message for `to` that has arrived by `now_s` into `inbox`, oldest first.
     pub fn deliver(&mut self, now_s: f64, to: usize, inbox: &mut Vec<Message>) {
         inbox.clear();
-        let Some(queue) = self.in_flight.get_mut(to) else {
+        let Some(&next) = self.next_seq.get(to) else {
             return;
         };
-        while queue
-            .front()
-            .is_some_and(|m| m.deliver_at_s <= now_s + 1e-9)
-        {
-            if let Some(m) = queue.pop_front() {
-                inbox.push(m.message);
+        let mut seq = next.max(self.first_seq);
+        let skip = (seq - self.first_seq) as usize;
+        for b in self.in_flight.iter().skip(skip) {
+            if b.deliver_at_s > now_s + 1e-9 {
+                break;
+            }
+            seq += 1;
+            if b.message.from != to && b.missed.binary_search(&to).is_err() {
+                inbox.push(b.message.clone());
+            }
+        }
+        self.next_seq[to] = seq;
+        // The simulator hands out the mail in id order: after the last vehicle's, what every
+        // recipient has been handed is dropped.
+        if to + 1 == self.next_seq.len() {
+            let done = self.next_seq.iter().copied().min().unwrap_or(seq);
+            while self.first_seq < done && self.in_flight.pop_front().is_some() {
+                self.first_seq += 1;
             }
         }
     }
@@ -111,5 +136,133 @@ impl Comms {
     /// Of those, how many were lost or out of range.
     pub fn lost(&self) -> u64 {
         self.lost
+    }
+}
+
+/// The plain twin of [`Comms`]: one queue per recipient, each message copied into every
+/// recipient's queue as it is sent.
+#[cfg(test)]
+mod plain {
+    use super::*;
+
+    #[derive(Debug)]
+    pub(super) struct PerRecipient {
+        config: CommsConfig,
+        last_sent_s: Vec<f64>,
+        in_flight: Vec<VecDeque<(f64, Message)>>,
+        pub(super) sent: u64,
+        pub(super) lost: u64,
+    }
+
+    impl PerRecipient {
+        pub(super) fn new(config: CommsConfig, vehicles: usize) -> Self {
+            Self {
+                config,
+                last_sent_s: vec![f64::NEG_INFINITY; vehicles],
+                in_flight: vec![VecDeque::new(); vehicles],
+                sent: 0,
+                lost: 0,
+            }
+        }
+
+        pub(super) fn send(
+            &mut self,
+            now_s: f64,
+            messages: &mut Vec<Message>,
+            positions: &[DVec2],
+            rng: &mut ChaCha8Rng,
+        ) {
+            let Some(message) = messages.pop() else {
+                return;
+            };
+            messages.clear();
+            let from = message.from;
+            if from >= self.last_sent_s.len()
+                || now_s - self.last_sent_s[from] < self.config.period_s - 1e-9
+            {
+                return;
+            }
+            self.last_sent_s[from] = now_s;
+            for to in 0..positions.len() {
+                if to == from {
+                    continue;
+                }
+                self.sent += 1;
+                let in_range = self
+                    .config
+                    .range_m
+                    .is_none_or(|r| positions[from].distance(positions[to]) <= r);
+                let lost = self.config.loss_probability > 0.0
+                    && rng.random_bool(self.config.loss_probability);
+                if !in_range || lost {
+                    self.lost += 1;
+                    continue;
+                }
+                self.in_flight[to].push_back((now_s + self.config.latency_s, message.clone()));
+            }
+        }
+
+        pub(super) fn deliver(&mut self, now_s: f64, to: usize, inbox: &mut Vec<Message>) {
+            inbox.clear();
+            let queue = &mut self.in_flight[to];
+            while queue.front().is_some_and(|m| m.0 <= now_s + 1e-9) {
+                if let Some(m) = queue.pop_front() {
+                    inbox.push(m.1);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::plain::PerRecipient;
+    use super::*;
+    use proptest::prelude::*;
+    use rand::SeedableRng;
+    use shoal_behavior::{MemberState, MessageBody};
+    use shoal_geom::Pose;
+
+    proptest! {
+        /// Over decisions in which every vehicle is handed its mail, decides and sends (the
+        /// simulator's order), the shared log hands out exactly what one queue per recipient
+        /// does, and counts the same.
+        #[test]
+        fn the_shared_log_delivers_what_one_queue_per_recipient_does(
+            positions in prop::collection::vec((-300.0..300.0f64, -300.0..300.0f64), 1..12),
+            period_s in 0.0..2.0f64,
+            latency_s in 0.0..3.0f64,
+            loss_probability in prop::sample::select(vec![0.0, 0.1, 0.5, 1.0]),
+            range_m in prop::option::of(10.0..400.0f64),
+            decisions in 1usize..30,
+            seed in 0u64..1000,
+        ) {
+            let config = CommsConfig { period_s, latency_s, loss_probability, range_m };
+            let n = positions.len();
+            let positions: Vec<DVec2> = positions.iter().map(|&(x, y)| DVec2::new(x, y)).collect();
+            let (mut shared, mut plain) = (Comms::new(config, n), PerRecipient::new(config, n));
+            let (mut rng_a, mut rng_b) =
+                (ChaCha8Rng::seed_from_u64(seed), ChaCha8Rng::seed_from_u64(seed));
+            let (mut inbox_a, mut inbox_b) = (Vec::new(), Vec::new());
+            for k in 0..decisions {
+                let now_s = 0.5 * k as f64;
+                for id in 0..n {
+                    shared.deliver(now_s, id, &mut inbox_a);
+                    plain.deliver(now_s, id, &mut inbox_b);
+                    prop_assert_eq!(&inbox_a, &inbox_b, "vehicle {} at {} s", id, now_s);
+                    let message = Message {
+                        from: id,
+                        sent_at_s: now_s,
+                        body: MessageBody::Member(MemberState {
+                            pose: Pose { position: positions[id], heading: 0.0 },
+                            speed: k as f64,
+                        }),
+                    };
+                    shared.send(now_s, &mut vec![message.clone()], &positions, &mut rng_a);
+                    plain.send(now_s, &mut vec![message], &positions, &mut rng_b);
+                }
+            }
+            prop_assert_eq!((shared.sent(), shared.lost()), (plain.sent, plain.lost));
+        }
     }
 }

@@ -17,6 +17,7 @@ use shoal_vehicle::{
 };
 
 use crate::comms::Comms;
+use crate::nearby::{HullGrid, pairs_within};
 use crate::scenario::{Role, Scenario, VehicleModel};
 
 /// Why a simulation could not be set up.
@@ -282,6 +283,12 @@ pub struct Simulation<'s> {
     positions_buf: Vec<DVec2>,
     /// Every vehicle's hull at the latest observed tick, by id.
     hulls: Vec<VehicleHull>,
+    /// The hulls by grid cell, for the pings.
+    hull_grid: HullGrid,
+    /// The pairs of hulls near enough to touch ([`Simulation::find_close_pairs`]).
+    close_pairs: Vec<(usize, usize)>,
+    /// Scratch of the sweep that finds them.
+    pair_order: Vec<(f64, usize)>,
     /// Every vehicle's nearest obstacle within sonar range plus a hull length from each of its
     /// [`probe_points`], at the latest observed tick, by id: the clearance in the samples and
     /// the obstacle contact check both read it.
@@ -374,6 +381,9 @@ impl<'s> Simulation<'s> {
             hulls_buf: Vec::with_capacity(agents.len()),
             positions_buf: Vec::with_capacity(agents.len()),
             hulls: Vec::with_capacity(agents.len()),
+            hull_grid: HullGrid::default(),
+            close_pairs: Vec::new(),
+            pair_order: Vec::with_capacity(agents.len()),
             nearest: Vec::with_capacity(agents.len()),
             probes_before: Vec::with_capacity(agents.len()),
             step: 0,
@@ -451,6 +461,7 @@ impl<'s> Simulation<'s> {
             self.step.is_multiple_of(s.steps_per_record as u64),
             decide,
         );
+        self.find_close_pairs();
         self.outcome = self.check_outcome(t);
         self.outcome
     }
@@ -466,17 +477,13 @@ impl<'s> Simulation<'s> {
                 self.hull_radius,
             )
         }));
+        self.hull_grid.rebuild(&self.hulls, self.sonar.max_range());
         for i in 0..self.agents.len() {
-            self.hulls_buf.clear();
-            self.hulls_buf.extend(
-                self.hulls
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, h)| *h),
-            );
-            let agent = &mut self.agents[i];
             let pose = self.fleet.get(i).pose();
+            // Only the hulls the ping can reach: the same scan as past every other one.
+            self.hull_grid
+                .near_into(&self.hulls, pose.position, i, &mut self.hulls_buf);
+            let agent = &mut self.agents[i];
             self.sonar.scan_into(
                 &self.scenario.world,
                 &self.hulls_buf,
@@ -606,6 +613,20 @@ impl<'s> Simulation<'s> {
         });
     }
 
+    /// The pairs of hulls near enough to touch: two whose centres are farther apart than a
+    /// hull's length (both half centre lines and both radii) plus a centimetre for rounding
+    /// cannot, so the exact segment distance is only computed for pairs nearer than that.
+    fn find_close_pairs(&mut self) {
+        let half = (0.5 * self.hull_length - self.hull_radius).max(0.0);
+        let contact_reach = 2.0 * (half + self.hull_radius) + 0.01;
+        pairs_within(
+            &self.hulls,
+            contact_reach,
+            &mut self.pair_order,
+            &mut self.close_pairs,
+        );
+    }
+
     /// Ground-truth contact, trapped vehicles, arrival and timeout, from the hulls and nearest
     /// obstacles that [`Simulation::observe`] just found for the current poses. An obstacle is
     /// touched when it lies within the hull radius of a probe point: the nearest one within the
@@ -621,12 +642,7 @@ impl<'s> Simulation<'s> {
                 });
             }
         }
-        // Two hulls whose centres are farther apart than a hull's length (both half centre lines
-        // and both radii) plus a centimetre for rounding cannot touch: the exact segment distance
-        // is only computed for pairs nearer than that.
-        let half = (0.5 * self.hull_length - self.hull_radius).max(0.0);
-        let contact_reach = 2.0 * (half + self.hull_radius) + 0.01;
-        let contact_reach2 = contact_reach * contact_reach;
+        let close = &self.close_pairs;
         for (i, (hull, nearest)) in self.hulls.iter().zip(&self.nearest).enumerate() {
             for &(id, d) in nearest.iter().flatten() {
                 if d <= self.hull_radius {
@@ -637,11 +653,13 @@ impl<'s> Simulation<'s> {
                     });
                 }
             }
-            let center = (hull.stern + hull.bow) * 0.5;
-            for (j, h2) in self.hulls.iter().enumerate().skip(i + 1) {
-                if center.distance_squared((h2.stern + h2.bow) * 0.5) <= contact_reach2
-                    && segment_distance(hull.stern, hull.bow, h2.stern, h2.bow)
-                        <= 2.0 * self.hull_radius
+            // The pairs (i, j > i) nearer than the reach, in that order (what comparing every
+            // pair in turn would test).
+            let from = close.partition_point(|&(a, _)| a < i);
+            for &(_, j) in close[from..].iter().take_while(|&&(a, _)| a == i) {
+                let h2 = &self.hulls[j];
+                if segment_distance(hull.stern, hull.bow, h2.stern, h2.bow)
+                    <= 2.0 * self.hull_radius
                 {
                     return Some(Outcome::Collision {
                         time_s: t,
