@@ -6,8 +6,9 @@
 use std::collections::VecDeque;
 
 use shoal_formation::{FormationKind, avoidance_target, virtual_target};
+use shoal_geom::SectorLayout;
 use shoal_geom::{DVec2, Pose, heading_of, heading_vector};
-use shoal_planner::{SectorPlanner, SectorTerms};
+use shoal_planner::{LocalPlanner, SectorPlanner, SectorTerms};
 
 use crate::config::{BehaviorError, BehaviorParams};
 use crate::message::{
@@ -38,12 +39,15 @@ pub struct FollowerSetup {
     pub slot: usize,
 }
 
-/// A follower's pilot.
+/// A follower's pilot, around obstacles with the local planner `P` (the paper's sector planner
+/// by default; any [`LocalPlanner`] goes in with [`FollowerPilot::with_planner`]).
 #[derive(Debug, Clone)]
-pub struct FollowerPilot {
+pub struct FollowerPilot<P = SectorPlanner> {
     setup: FollowerSetup,
     params: BehaviorParams,
-    planner: SectorPlanner,
+    planner: P,
+    /// The sectors the planner is handed ranges for (`params.planner`'s opening and count).
+    layout: SectorLayout,
     view: ObstacleView,
     roster: Roster,
     others: Vec<DVec2>,
@@ -77,12 +81,26 @@ pub struct FollowerPilot {
 }
 
 impl FollowerPilot {
-    /// A follower with validated parameters.
+    /// A follower with validated parameters and the paper's sector planner.
     pub fn new(setup: FollowerSetup, params: BehaviorParams) -> Result<Self, BehaviorError> {
+        let planner = SectorPlanner::new(params.validate()?.planner)?;
+        Self::with_planner(setup, params, planner)
+    }
+}
+
+impl<P: LocalPlanner> FollowerPilot<P> {
+    /// A follower with validated parameters that plans around obstacles with `planner`, handed
+    /// sector ranges as [`LeaderPilot::with_planner`] says.
+    pub fn with_planner(
+        setup: FollowerSetup,
+        params: BehaviorParams,
+        planner: P,
+    ) -> Result<Self, BehaviorError> {
         let params = params.validate()?;
         Ok(Self {
             setup,
-            planner: SectorPlanner::new(params.planner)?,
+            planner,
+            layout: SectorPlanner::new(params.planner)?.layout(),
             params,
             view: ObstacleView::default(),
             roster: Roster::default(),
@@ -260,7 +278,7 @@ impl FollowerPilot {
     }
 }
 
-impl FollowerPilot {
+impl<P: LocalPlanner> FollowerPilot<P> {
     /// The mission's goal, known before launch: a follower that hears nothing from its leader
     /// for `lost_link_s` heads there on its own (without it, it only holds its course, avoiding).
     pub fn with_mission_goal(mut self, goal: DVec2) -> Self {
@@ -368,6 +386,7 @@ impl FollowerPilot {
             };
             let steered = steer(
                 &mut self.planner,
+                self.layout,
                 &mut self.view,
                 &self.params,
                 &request,
@@ -411,7 +430,7 @@ fn inside_turning_circle(pose: &Pose, point: DVec2, radius: f64) -> bool {
         .any(|centre| centre.distance(point) < radius)
 }
 
-impl Pilot for FollowerPilot {
+impl<P: LocalPlanner> Pilot for FollowerPilot<P> {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
         let now = observation.time_s;
         let pose = observation.pose;
@@ -666,6 +685,7 @@ impl Pilot for FollowerPilot {
             };
             let steered = steer(
                 &mut self.planner,
+                self.layout,
                 &mut self.view,
                 &self.params,
                 &request,

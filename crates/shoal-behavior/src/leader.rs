@@ -5,8 +5,9 @@
 use std::sync::Arc;
 
 use shoal_formation::{Formation, FormationKind, virtual_target};
+use shoal_geom::SectorLayout;
 use shoal_geom::{DVec2, Hull, Pose, passes_between};
-use shoal_planner::{SectorPlanner, SectorTerms};
+use shoal_planner::{LocalPlanner, SectorPlanner, SectorTerms};
 
 use crate::config::{BehaviorError, BehaviorParams};
 use crate::escape::Escape;
@@ -73,12 +74,15 @@ pub struct LeaderSetup {
     pub narrow: Formation,
 }
 
-/// The leader's pilot.
+/// The leader's pilot, around obstacles with the local planner `P` (the paper's sector planner
+/// by default; any [`LocalPlanner`] goes in with [`LeaderPilot::with_planner`]).
 #[derive(Debug, Clone)]
-pub struct LeaderPilot {
+pub struct LeaderPilot<P = SectorPlanner> {
     setup: LeaderSetup,
     params: BehaviorParams,
-    planner: SectorPlanner,
+    planner: P,
+    /// The sectors the planner is handed ranges for (`params.planner`'s opening and count).
+    layout: SectorLayout,
     view: ObstacleView,
     roster: Roster,
     others: Vec<DVec2>,
@@ -114,8 +118,22 @@ pub struct LeaderPilot {
 }
 
 impl LeaderPilot {
-    /// A leader with validated parameters.
+    /// A leader with validated parameters and the paper's sector planner.
     pub fn new(setup: LeaderSetup, params: BehaviorParams) -> Result<Self, BehaviorError> {
+        let planner = SectorPlanner::new(params.validate()?.planner)?;
+        Self::with_planner(setup, params, planner)
+    }
+}
+
+impl<P: LocalPlanner> LeaderPilot<P> {
+    /// A leader with validated parameters that plans around obstacles with `planner`. It is
+    /// handed the minimum range of each of `params.planner.sectors` sectors over the fan's
+    /// `params.planner.opening`, port-most first (see [`LocalPlanner`]).
+    pub fn with_planner(
+        setup: LeaderSetup,
+        params: BehaviorParams,
+        planner: P,
+    ) -> Result<Self, BehaviorError> {
         let params = params.validate()?;
         if setup.narrow.follower_count() != setup.original.follower_count() {
             return Err(BehaviorError::Parameter {
@@ -141,7 +159,8 @@ impl LeaderPilot {
         let original = Arc::new(setup.original.clone());
         let narrow = Arc::new(setup.narrow.clone());
         Ok(Self {
-            planner: SectorPlanner::new(params.planner)?,
+            planner,
+            layout: SectorPlanner::new(params.planner)?.layout(),
             view: ObstacleView::default(),
             roster: Roster::default(),
             others: Vec::new(),
@@ -373,7 +392,7 @@ impl LeaderPilot {
     }
 }
 
-impl Pilot for LeaderPilot {
+impl<P: LocalPlanner> Pilot for LeaderPilot<P> {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
         let now = observation.time_s;
         let pose = observation.pose;
@@ -520,6 +539,7 @@ impl Pilot for LeaderPilot {
                 };
                 let steered = steer(
                     &mut self.planner,
+                    self.layout,
                     &mut self.view,
                     &self.params,
                     &request,

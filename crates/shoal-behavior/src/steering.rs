@@ -6,8 +6,9 @@
 
 use std::f64::consts::FRAC_PI_2;
 
+use shoal_geom::SectorLayout;
 use shoal_geom::{DVec2, Pose, angle_diff, wrap_angle};
-use shoal_planner::{LocalPlanner, PlanRequest, SectorPlanner, SectorTerms};
+use shoal_planner::{LocalPlanner, PlanRequest, SectorTerms};
 
 use crate::Command;
 use crate::config::BehaviorParams;
@@ -67,14 +68,15 @@ pub(crate) enum Steer {
 }
 
 /// Plans around the `view`'s obstacles for `request` (see the module's description).
-pub(crate) fn steer(
-    planner: &mut SectorPlanner,
+pub(crate) fn steer<P: LocalPlanner + ?Sized>(
+    planner: &mut P,
+    layout: SectorLayout,
     view: &mut ObstacleView,
     params: &BehaviorParams,
     request: &SteerRequest,
     terms_out: &mut Vec<SectorTerms>,
 ) -> Steer {
-    let steer = steer_planned(planner, view, params, request, terms_out);
+    let steer = steer_planned(planner, layout, view, params, request, terms_out);
     if terms_out.is_empty() {
         terms_out.extend_from_slice(planner.sector_terms());
     }
@@ -82,8 +84,9 @@ pub(crate) fn steer(
 }
 
 /// [`steer`]; `terms_out` is left empty when the planner's latest terms are the deciding ones.
-fn steer_planned(
-    planner: &mut SectorPlanner,
+fn steer_planned<P: LocalPlanner + ?Sized>(
+    planner: &mut P,
+    layout: SectorLayout,
     view: &mut ObstacleView,
     params: &BehaviorParams,
     request: &SteerRequest,
@@ -91,9 +94,8 @@ fn steer_planned(
 ) -> Steer {
     terms_out.clear();
     let pose = request.pose;
-    let layout = planner.layout();
     let normal = params.corridor_half_width();
-    let plan = |view: &mut ObstacleView, planner: &mut SectorPlanner, half_width, safety| {
+    let plan = |view: &mut ObstacleView, planner: &mut P, half_width, safety| {
         let ranges = view.sector_ranges(&layout, &pose, half_width, request.max_range);
         let plan_request = PlanRequest {
             heading: pose.heading,

@@ -8,6 +8,7 @@
 mod config;
 mod follower;
 mod leader;
+mod planner_seam;
 mod properties;
 
 use shoal_behavior::formation::Formation;
