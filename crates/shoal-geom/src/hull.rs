@@ -856,3 +856,57 @@ pub fn passes_between(origin: DVec2, heading: f64, a: &Hull, b: &Hull) -> bool {
     };
     between(&ta, &tb) || between(&tb, &ta)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn circle(n: usize, radius: f64) -> Vec<DVec2> {
+        (0..n)
+            .map(|i| DVec2::from_angle(std::f64::consts::TAU * i as f64 / n as f64) * radius)
+            .collect()
+    }
+
+    #[test]
+    fn simplified_drops_what_lies_within_the_tolerance_and_nothing_else() {
+        let mut scratch = HullScratch::default();
+        // 100 points on a 50 m circle: each sags 2.5 cm off its neighbours' chord.
+        let hull = Hull::from_points(&circle(100, 50.0)).unwrap();
+        assert_eq!(hull.vertices().len(), 100);
+        let simple = hull.simplified(&mut scratch).unwrap();
+        let n = simple.vertices().len();
+        assert!((3..100).contains(&n), "{n} vertices");
+        for v in hull.vertices() {
+            assert!(simple.distance_to_point(*v) <= Hull::SIMPLIFY_TOLERANCE + 1e-9);
+        }
+        // Nothing to simplify: a triangle, a segment, a single return.
+        let triangle = [DVec2::ZERO, DVec2::new(10.0, 0.0), DVec2::new(0.0, 10.0)];
+        for points in [&triangle[..], &triangle[..2], &triangle[..1]] {
+            let hull = Hull::from_points(points).unwrap();
+            assert!(hull.simplified(&mut scratch).is_none(), "{points:?}");
+        }
+    }
+
+    #[test]
+    fn with_at_most_bounds_the_vertex_count_by_shrinking() {
+        let mut scratch = HullScratch::default();
+        let hull = Hull::from_points(&circle(200, 1000.0)).unwrap();
+        assert_eq!(hull.vertices().len(), 200);
+        let bounded = hull.with_at_most(64, &mut scratch).unwrap();
+        assert_eq!(bounded.vertices().len(), 64);
+        for v in bounded.vertices() {
+            assert!(
+                hull.vertices().contains(v),
+                "{v} is not one of the hull's vertices"
+            );
+        }
+        for max in [200, 300] {
+            assert!(hull.with_at_most(max, &mut scratch).is_none());
+        }
+        // Never below three vertices.
+        let square = Hull::from_points(&circle(4, 1.0)).unwrap();
+        let triangle = square.with_at_most(1, &mut scratch).unwrap();
+        assert_eq!(triangle.vertices().len(), 3);
+        assert!(triangle.with_at_most(1, &mut scratch).is_none());
+    }
+}

@@ -70,6 +70,21 @@ fn tangent_line_touches_the_circle() {
 }
 
 #[test]
+fn whole_line_breaks_a_tie_toward_the_intersection_ahead() {
+    // The follower is halfway along the chord (b = 0): both intersections are sqrt(75) m away,
+    // one ahead and one behind; the literal reading takes the one ahead, as `Ahead` does.
+    let t = whole_line((0.0, 0.0), (0.0, 5.0), 0.0, 10.0);
+    assert_point(t.point, 75f64.sqrt(), 5.0);
+    assert!(t.on_circle);
+    assert_close(t.along, 75f64.sqrt(), 1e-12);
+    assert_eq!(t, target((0.0, 0.0), (0.0, 5.0), 0.0, 10.0));
+    // A follower on the leader: the circle's point straight ahead.
+    let t = whole_line((2.0, 3.0), (2.0, 3.0), 0.0, 10.0);
+    assert_point(t.point, 12.0, 3.0);
+    assert_eq!(t.along, 10.0);
+}
+
+#[test]
 fn both_intersections_behind_fall_back_to_the_tangent_point() {
     // Heading away from the circle: intersections at x = ±8.66, both behind (x = 20).
     let t = target((0.0, 0.0), (20.0, 5.0), 0.0, 10.0);

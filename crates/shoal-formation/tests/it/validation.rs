@@ -1,7 +1,8 @@
 //! Every rejected input names its field, value and reason.
 
 use shoal_formation::{
-    Formation, FormationError, FormationKind, RecoveryTracker, Slot, avoidance_target, deviation,
+    Formation, FormationError, FormationKind, IntersectionRule, RecoveryTracker, Slot,
+    avoidance_target, avoidance_target_with, deviation,
 };
 use shoal_geom::DVec2;
 
@@ -149,6 +150,42 @@ fn avoidance_target_rejects_non_finite_inputs_without_panicking() {
     // Finite but huge: the result would overflow, so it is an error, not a NaN.
     let huge = DVec2::splat(f64::MAX);
     assert!(avoidance_target(-huge, huge, 0.3, 10.0).is_err());
+}
+
+#[test]
+fn an_avoidance_target_is_never_returned_with_an_overflowed_field() {
+    // The follower is f64::MAX from the leader in x and in y, heading 45 deg: the foot of the
+    // perpendicular is the follower itself (finite, along = 0), but the line's distance from the
+    // leader, the grown radius, overflows. That is an error, not a target of infinite radius.
+    let half = f64::MAX / 2.0;
+    let leader = DVec2::new(-half, half);
+    let follower = DVec2::new(half, -half);
+    for rule in [IntersectionRule::Ahead, IntersectionRule::WholeLine] {
+        let err = avoidance_target_with(leader, follower, std::f64::consts::FRAC_PI_4, 10.0, rule)
+            .unwrap_err();
+        assert_eq!(parameter_field(err), "follower");
+    }
+    // Every target returned has finite fields, also at extreme but representable inputs.
+    for (leader, follower, heading, radius) in [
+        (DVec2::ZERO, DVec2::new(f64::MAX, 0.0), 0.0, 10.0),
+        (DVec2::new(f64::MAX, 0.0), DVec2::ZERO, 0.0, 1e154),
+        (DVec2::new(-half, half), DVec2::new(half, -half), 0.0, 10.0),
+        (
+            DVec2::new(1e300, -1e300),
+            DVec2::new(-1e300, 1e300),
+            2.0,
+            1e300,
+        ),
+    ] {
+        for rule in [IntersectionRule::Ahead, IntersectionRule::WholeLine] {
+            if let Ok(t) = avoidance_target_with(leader, follower, heading, radius, rule) {
+                assert!(
+                    t.point.is_finite() && t.radius.is_finite() && t.along.is_finite(),
+                    "{t:?}"
+                );
+            }
+        }
+    }
 }
 
 #[test]

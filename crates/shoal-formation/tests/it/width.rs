@@ -74,6 +74,31 @@ fn single_vehicle_needs_only_its_safety_margins() {
     assert_eq!(f.width(SAFETY).unwrap(), 20.0);
 }
 
+#[test]
+fn a_column_tighter_than_d_min_is_not_constrained_laterally() {
+    // Followers 5 m apart in a column, d_min 10 m: no pair has a lateral difference (beyond the
+    // sin(pi) round-off), so no compression is needed and the column needs only its margins.
+    let f = Formation::inline(5.0, 3).unwrap();
+    assert_eq!(f.lateral_compression(D_MIN).unwrap(), 0.0);
+    assert_close(
+        f.min_compressible_width(D_MIN, SAFETY).unwrap(),
+        2.0 * SAFETY,
+        1e-9,
+    );
+}
+
+#[test]
+fn a_lateral_difference_of_a_nanometre_already_constrains() {
+    // A follower 1 m ahead and 1e-9 m to port (sin(1e-9) rounds to 1e-9): the smallest lateral
+    // difference that still counts. The pair is closer than d_min, so the shape cannot compress.
+    let f = Formation::new(FormationKind::Custom, vec![Slot::new(1.0, 1e-9)]).unwrap();
+    assert_eq!(f.shape_in_body()[1].y, 1e-9);
+    assert_eq!(f.lateral_compression(D_MIN).unwrap(), 1.0);
+    // Half as far off the line is round-off: treated as a column.
+    let g = Formation::new(FormationKind::Custom, vec![Slot::new(1.0, 5e-10)]).unwrap();
+    assert_eq!(g.lateral_compression(D_MIN).unwrap(), 0.0);
+}
+
 proptest! {
     #[test]
     fn min_compressible_width_lies_between_the_margins_and_the_full_width(

@@ -29,6 +29,69 @@ proptest! {
     }
 
     #[test]
+    fn contains_is_a_distance_of_zero(pts in points(), qx in -30.0..30.0f64, qy in -30.0..30.0f64) {
+        let hull = Hull::from_points(&pts).unwrap();
+        for v in hull.vertices() {
+            prop_assert!(hull.contains(*v), "{v:?} not in its own hull");
+        }
+        let q = DVec2::new(qx, qy);
+        let d = hull.distance_to_point(q);
+        if hull.contains(q) {
+            prop_assert!(d < 1e-9, "{q:?} contained at {d} m");
+        } else {
+            prop_assert!(d > 0.0, "{q:?} not contained at 0 m");
+        }
+        prop_assert!(!hull.contains(DVec2::new(25.0, 25.0)));
+    }
+
+    /// The bounding circle is centred on the mean of the vertices and reaches the farthest one
+    /// (at least the one-return disc): the leader sizes an obstacle by it.
+    #[test]
+    fn bounding_circle_is_centred_on_the_centroid_and_holds_the_hull(pts in points()) {
+        let hull = Hull::from_points(&pts).unwrap();
+        let (center, radius) = hull.bounding_circle();
+        prop_assert!((center - hull.centroid()).length() < 1e-12);
+        let farthest = hull
+            .vertices()
+            .iter()
+            .map(|v| v.distance(center))
+            .fold(Hull::POINT_RADIUS, f64::max);
+        prop_assert_eq!(radius, farthest);
+        for p in &pts {
+            prop_assert!(p.distance(center) <= radius + 1e-9);
+        }
+    }
+
+    /// Every heading strictly between the tangents meets the hull (it is convex), and just
+    /// outside them none does: the tangents are tight, a single return's included.
+    #[test]
+    fn headings_between_the_tangents_meet_the_hull(
+        pts in points(),
+        fx in -60.0..60.0f64,
+        fy in 25.0..60.0f64,
+        fraction in 0.01..0.99f64,
+    ) {
+        let hull = Hull::from_points(&pts).unwrap();
+        let from = DVec2::new(fx, fy);
+        let t = hull.tangents(from).unwrap();
+        let width = shoal_geom::angle_diff(t.left, t.right).rem_euclid(std::f64::consts::TAU);
+        let heading = t.right + fraction * width;
+        prop_assert!(t.covers(heading));
+        let hit = range_along(from, heading, std::slice::from_ref(&hull), 500.0);
+        prop_assert!(hit.is_some(), "heading {} between {} and {} misses", heading, t.right, t.left);
+    }
+
+    #[test]
+    fn a_single_return_is_seen_across_its_disc(d in 0.5..200.0f64, bearing in -3.2..3.2f64) {
+        let hull = Hull::from_points(&[DVec2::from_angle(bearing) * d]).unwrap();
+        let t = hull.tangents(DVec2::ZERO).unwrap();
+        let half = (Hull::POINT_RADIUS / d).asin();
+        prop_assert!(shoal_geom::angle_diff(t.left, bearing) - half < 1e-9);
+        prop_assert!(shoal_geom::angle_diff(bearing, t.right) - half < 1e-9);
+        prop_assert!((shoal_geom::angle_diff(t.left, t.right) - 2.0 * half).abs() < 1e-9);
+    }
+
+    #[test]
     fn gap_is_symmetric_and_zero_on_overlap(a in points(), b in points(), shift in -30.0..30.0f64) {
         let a = Hull::from_points(&a).unwrap();
         let b: Vec<DVec2> = b.iter().map(|p| *p + DVec2::new(shift, 0.0)).collect();
@@ -221,6 +284,99 @@ proptest! {
         let hull = Hull::from_points(&pts).unwrap();
         for p in &pts {
             prop_assert!(hull.distance_to_point(*p) < 1e-6, "{p:?} outside {:?}", hull.vertices());
+        }
+    }
+}
+
+#[test]
+fn gap_at_most_sees_hulls_whose_boxes_touch_but_which_stand_apart() {
+    // Two right triangles whose bounding boxes meet at a corner while their hypotenuses face each
+    // other 20 / sqrt(2) m apart, in each of the four diagonal orientations: the shortcut must
+    // not take a vertex beside one edge of the other hull for a vertex inside it.
+    let gap = 20.0 / 2f64.sqrt();
+    for (sx, sy) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+        let m = |x: f64, y: f64| DVec2::new(sx * x, sy * y);
+        let a = Hull::from_points(&[m(0.0, 0.0), m(10.0, 0.0), m(0.0, 10.0)]).unwrap();
+        let b = Hull::from_points(&[m(20.0, 20.0), m(10.0, 20.0), m(20.0, 10.0)]).unwrap();
+        assert!((a.gap(&b) - gap).abs() < 1e-9);
+        for distance in [0.0, 1.0, 5.0, gap - 1e-3, gap + 1e-3, 20.0] {
+            assert_eq!(a.gap_at_most(&b, distance), gap <= distance, "{distance}");
+            assert_eq!(b.gap_at_most(&a, distance), gap <= distance, "{distance}");
+        }
+        // And a point just beyond the hypotenuse, inside the box.
+        let p = m(5.5, 5.5);
+        assert!((a.distance_to_point(p) - 0.5 * 2f64.sqrt()).abs() < 1e-9);
+        assert!(!a.within(p, 0.5));
+        assert!(a.within(p, 0.75));
+    }
+}
+
+#[test]
+fn a_point_that_is_not_finite_gives_no_hull() {
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for points in [
+            vec![DVec2::new(bad, 0.0)],
+            vec![DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(0.0, bad)],
+            vec![
+                DVec2::new(bad, 1.0),
+                DVec2::ZERO,
+                DVec2::new(1.0, 0.0),
+                DVec2::Y,
+            ],
+        ] {
+            assert!(Hull::from_points(&points).is_none(), "{points:?}");
+        }
+    }
+    assert!(Hull::from_points(&[]).is_none());
+}
+
+#[test]
+fn returns_within_a_micrometre_of_the_first_span_no_polygon() {
+    // A ping from inside a hull puts its returns (almost) on one spot: those within 1e-6 m of the
+    // first are taken as one line, the segment between the extremes, never a polygon of
+    // rounding noise; one exactly 1e-6 m away is not yet farther.
+    let clouds = [
+        vec![DVec2::ZERO, DVec2::new(1e-7, 0.0), DVec2::new(0.0, 1e-7)],
+        vec![DVec2::ZERO, DVec2::new(1e-6, 0.0), DVec2::new(0.0, 5e-7)],
+        vec![DVec2::new(3.0, 4.0); 5],
+    ];
+    for cloud in &clouds {
+        let hull = Hull::from_points(cloud).unwrap();
+        assert!(
+            hull.vertices().len() <= 2,
+            "{cloud:?} -> {:?}",
+            hull.vertices()
+        );
+    }
+    let segment = Hull::from_points(&clouds[1]).unwrap();
+    assert_eq!(segment.vertices(), [DVec2::ZERO, DVec2::new(1e-6, 0.0)]);
+    // Just farther than 1e-6 m: a polygon.
+    let polygon =
+        Hull::from_points(&[DVec2::ZERO, DVec2::new(2e-6, 0.0), DVec2::new(0.0, 2e-6)]).unwrap();
+    assert_eq!(polygon.vertices().len(), 3);
+}
+
+#[test]
+fn returns_too_far_apart_for_their_edges_to_have_a_length_still_make_a_hull() {
+    // Finite points whose edges overflow (2e300 m long): no polygon can be built from them, so
+    // the hull falls back to the segment between the extremes instead of failing.
+    for points in [
+        vec![
+            DVec2::new(-1e300, 0.0),
+            DVec2::new(1e300, 0.0),
+            DVec2::new(0.0, 1e300),
+        ],
+        vec![
+            DVec2::new(-f64::MAX, -f64::MAX),
+            DVec2::new(f64::MAX, -f64::MAX),
+            DVec2::new(f64::MAX, f64::MAX),
+            DVec2::new(-f64::MAX, f64::MAX),
+        ],
+    ] {
+        let hull = Hull::from_points(&points).unwrap();
+        assert!(hull.vertices().len() <= 2, "{:?}", hull.vertices());
+        for v in hull.vertices() {
+            assert!(points.contains(v));
         }
     }
 }

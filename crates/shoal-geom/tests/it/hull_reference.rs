@@ -202,6 +202,50 @@ proptest! {
         prop_assert_eq!(hb.gap_at_most(&ha, distance), hb.gap(&ha) <= distance);
     }
 
+    /// Right at the boundary, hulls a hair's breadth nearer or farther than `distance`, the
+    /// shortcut still answers as the exact gap does: its margins only ever send a close call to
+    /// the exact query.
+    #[test]
+    fn gap_at_most_is_the_gap_compared_at_the_boundary(
+        a in cloud(),
+        b in cloud(),
+        bearing in -3.2..3.2f64,
+        separation in 1.5..40.0f64,
+    ) {
+        let ha = Hull::from_points(&a).unwrap();
+        // Move b clear of a (by both hulls' extents) and then some.
+        let (ca, ra) = ha.bounding_circle();
+        let hb0 = Hull::from_points(&b).unwrap();
+        let (cb, rb) = hb0.bounding_circle();
+        let offset = ca - cb + DVec2::from_angle(bearing) * (ra + rb + separation);
+        let b: Vec<DVec2> = b.iter().map(|p| *p + offset).collect();
+        let hb = Hull::from_points(&b).unwrap();
+        let gap = ha.gap(&hb);
+        for nudge in [-1e-7, -1e-9, 0.0, 1e-9, 1e-7] {
+            let distance = gap + nudge * (1.0 + gap);
+            prop_assert_eq!(ha.gap_at_most(&hb, distance), gap <= distance, "{} vs {}", gap, distance);
+            let (back, distance_back) = (hb.gap(&ha), hb.gap(&ha) + nudge * (1.0 + gap));
+            prop_assert_eq!(hb.gap_at_most(&ha, distance_back), back <= distance_back);
+        }
+    }
+
+    /// The same for `within`: points a hair's breadth nearer or farther than `distance`.
+    #[test]
+    fn within_is_the_distance_compared_at_the_boundary(
+        a in cloud(),
+        bearing in -3.2..3.2f64,
+        separation in 1.5..40.0f64,
+    ) {
+        let hull = Hull::from_points(&a).unwrap();
+        let (center, radius) = hull.bounding_circle();
+        let point = center + DVec2::from_angle(bearing) * (radius + separation);
+        let d = hull.distance_to_point(point);
+        for nudge in [-1e-7, -1e-9, 0.0, 1e-9, 1e-7] {
+            let distance = d + nudge * (1.0 + d);
+            prop_assert_eq!(hull.within(point, distance), d <= distance, "{} vs {}", d, distance);
+        }
+    }
+
     /// The shortcut for a hull clearly near or clearly far answers as the exact distance does,
     /// for a point inside, beside or far off the hull, on a vertex and near one.
     #[test]
@@ -257,4 +301,31 @@ fn a_wall_seen_along_its_length_is_the_reference_hull() {
         bits(hull.vertices()),
         bits(&reference_from_points(&pts).unwrap())
     );
+}
+
+#[test]
+fn a_return_right_at_the_quickhulls_threshold_is_the_reference_hull() {
+    // The quickhull counts a point beyond an edge when it stands more than 100 f64::EPSILON off
+    // it: exactly that far is on the line, a hair farther is a vertex, as in parry.
+    let threshold = f64::EPSILON * 100.0;
+    for off in [
+        threshold,
+        threshold.next_up(),
+        -threshold,
+        (-threshold).next_down(),
+    ] {
+        let pts = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.5, off),
+        ];
+        let hull = Hull::from_points(&pts).unwrap();
+        assert_eq!(
+            bits(hull.vertices()),
+            bits(&reference_from_points(&pts).unwrap()),
+            "{off:e}"
+        );
+        let expected = if off.abs() > threshold { 3 } else { 2 };
+        assert_eq!(hull.vertices().len(), expected, "{off:e}");
+    }
 }

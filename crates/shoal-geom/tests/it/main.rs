@@ -1,5 +1,6 @@
 //! Integration tests of shoal-geom: one binary, a module per concept.
 
+mod body;
 mod free_water;
 mod hull;
 mod hull_reference;

@@ -11,6 +11,27 @@ proptest! {
         prop_assert!((turns - turns.round()).abs() < 1e-9);
     }
 
+    /// A heading already in (-pi, pi] comes back unchanged, to the bit: wrapping is idempotent.
+    #[test]
+    fn wrapped_angles_are_left_alone(a in -PI..=PI) {
+        prop_assume!(a > -PI);
+        prop_assert_eq!(wrap_angle(a).to_bits(), a.to_bits());
+        prop_assert_eq!(wrap_angle(wrap_angle(a + 5.0)).to_bits(), wrap_angle(a + 5.0).to_bits());
+    }
+
+    /// One turn off (the sum of two wrapped angles), the wrap is a single subtraction or
+    /// addition of 2 pi, which is exact there: no rounding, so headings summed and wrapped every
+    /// tick do not drift.
+    #[test]
+    fn wrapping_one_turn_off_is_exact(a in PI..3.0 * PI) {
+        prop_assume!(a > PI);
+        prop_assert_eq!(wrap_angle(a), a - TAU);
+        let b = -a;
+        if b > -3.0 * PI {
+            prop_assert_eq!(wrap_angle(b), b + TAU);
+        }
+    }
+
     #[test]
     fn angle_diff_is_the_short_way(a in -10.0..10.0f64, b in -10.0..10.0f64) {
         let d = angle_diff(a, b);
@@ -33,4 +54,13 @@ fn wrap_edges() {
     assert!(w > -PI && w <= PI);
     assert_eq!(wrap_angle(-PI), PI);
     assert!(wrap_angle(f64::NAN).is_nan());
+    // Three half turns either way is pi, never -pi (3.0 * PI - TAU rounds to exactly PI).
+    assert_eq!(wrap_angle(3.0 * PI), PI);
+    assert_eq!(wrap_angle(-3.0 * PI), PI);
+    assert_eq!(wrap_angle(5.0 * PI), PI);
+    assert_eq!(wrap_angle(-5.0 * PI), PI);
+    for a in [-3.0 * PI, 3.0 * PI, -5.0 * PI, 7.0 * PI, -1e3, 1e3] {
+        let w = wrap_angle(a);
+        assert!(w > -PI && w <= PI, "{a} -> {w}");
+    }
 }
