@@ -1,6 +1,7 @@
 //! shoal-cli: the `shoal` command line as a library — `run`, `compare`, `validate`, `sweep`,
 //! `summarize` over a set of named algorithms — so that a user's own binary offers its
-//! algorithms beside the built-ins (`App::with_algorithms(..).run()`). Library errors become
+//! algorithms beside the built-ins (`App::new().algorithm("mine", "what it is", factory).run()`,
+//! or `App::with_algorithms(..)` for a whole set of one's own). Library errors become
 //! one readable message and an exit code here, and only here. It names concrete baselines only
 //! in `algorithms.rs`.
 // Nothing read from a user's files may panic: a failure is an error that says where.
@@ -20,11 +21,13 @@ mod commands;
 pub mod output;
 mod sweeping;
 
+use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use shoal_sim::{Algorithms, Override};
+use shoal_sim::shoal_behavior::Pilot;
+use shoal_sim::{Algorithms, Built, Override, Scenario};
 
 pub use algorithms::Builtin;
 
@@ -186,9 +189,78 @@ enum Command {
     Algorithms,
 }
 
+/// A user's algorithm for [`App::algorithm`]: the pilots for a scenario, one per vehicle, leader
+/// first, or why it cannot run there (said to the user as an input error).
+pub type PilotFactory = dyn Fn(&Scenario) -> Result<Vec<Box<dyn Pilot>>, String> + Sync;
+
+/// An algorithm registered with [`App::algorithm`].
+struct UserAlgorithm {
+    name: String,
+    what: String,
+    factory: Box<PilotFactory>,
+}
+
+/// The App's set of algorithms and the user's, as one set.
+struct WithUsers<'a> {
+    base: &'a dyn Algorithms,
+    users: &'a [UserAlgorithm],
+}
+
+impl WithUsers<'_> {
+    fn user(&self, name: &str) -> Option<&UserAlgorithm> {
+        self.users.iter().find(|u| u.name == name)
+    }
+
+    /// Every name once, and each a word `--algorithms a,b` can list.
+    fn check_names(&self) -> Result<(), String> {
+        let mut seen = std::collections::BTreeSet::new();
+        for (name, _) in self.list() {
+            let word = !name.is_empty()
+                && name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+            if !word {
+                return Err(format!(
+                    "the algorithm name `{name}` is not a word of letters, digits, `-` and `_`"
+                ));
+            }
+            if !seen.insert(name.clone()) {
+                return Err(format!("the algorithm `{name}` is registered twice"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Algorithms for WithUsers<'_> {
+    fn list(&self) -> Vec<(String, String)> {
+        let mut all = self.base.list();
+        all.extend(self.users.iter().map(|u| (u.name.clone(), u.what.clone())));
+        all
+    }
+
+    fn build(&self, name: &str, scenario: &Scenario) -> Result<Built, String> {
+        match self.user(name) {
+            Some(user) => Ok(Built {
+                pilots: (user.factory)(scenario).map_err(|e| format!("{name}: {e}"))?,
+                parameters: serde_json::Value::Null,
+            }),
+            None => self.base.build(name, scenario),
+        }
+    }
+
+    fn check(&self, name: &str, scenario: &Scenario) -> Result<(), String> {
+        match self.user(name) {
+            Some(_) => self.build(name, scenario).map(|_| ()),
+            None => self.base.check(name, scenario),
+        }
+    }
+}
+
 /// The `shoal` command line over a set of algorithms.
 pub struct App {
     algorithms: Box<dyn Algorithms>,
+    users: Vec<UserAlgorithm>,
 }
 
 impl Default for App {
@@ -208,12 +280,60 @@ impl App {
     pub fn with_algorithms(algorithms: impl Algorithms + 'static) -> Self {
         Self {
             algorithms: Box::new(algorithms),
+            users: Vec::new(),
         }
+    }
+
+    /// Adds an algorithm beside the others: `--algorithm NAME` (and `compare`, `validate`,
+    /// `sweep`, `algorithms`) then runs the pilots `factory` builds for the scenario. `what` is
+    /// its line in `shoal algorithms`. A name must be a word (letters, digits, `-`, `_`) and
+    /// taken once: every command refuses to start otherwise. For example, the proposed method
+    /// with one's own planner:
+    ///
+    /// ```no_run
+    /// # use shoal_cli::App;
+    /// # use shoal_sim::shoal_behavior::planner::SectorPlanner;
+    /// App::new()
+    ///     .algorithm("mine", "the proposed method with my planner", |scenario| {
+    ///         let planner = SectorPlanner::new(scenario.behavior.planner).map_err(|e| e.to_string())?;
+    ///         shoal_sim::proposed_pilots_with(scenario, || planner.clone()).map_err(|e| e.to_string())
+    ///     })
+    ///     .run();
+    /// ```
+    pub fn algorithm(
+        mut self,
+        name: &str,
+        what: &str,
+        factory: impl Fn(&Scenario) -> Result<Vec<Box<dyn Pilot>>, String> + Sync + 'static,
+    ) -> Self {
+        self.users.push(UserAlgorithm {
+            name: name.to_string(),
+            what: what.to_string(),
+            factory: Box::new(factory),
+        });
+        self
     }
 
     /// Parses the process's arguments, runs the command and returns its exit code.
     pub fn run(&self) -> ExitCode {
-        let cli = Cli::parse();
+        self.run_from(std::env::args_os())
+    }
+
+    /// Runs the command line `args` (the program's name first, as in `std::env::args_os`) and
+    /// returns its exit code.
+    pub fn run_from<I, T>(&self, args: I) -> ExitCode
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<OsString> + Clone,
+    {
+        let cli = match Cli::try_parse_from(args) {
+            Ok(cli) => cli,
+            Err(e) => {
+                // Usage errors and --help / --version, as clap prints them.
+                let _ = e.print();
+                return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+            }
+        };
         let result = self.dispatch(cli.command);
         let exit = match result {
             Ok(exit) => exit,
@@ -226,7 +346,12 @@ impl App {
     }
 
     fn dispatch(&self, command: Command) -> Result<Exit, Failure> {
-        let algorithms = self.algorithms.as_ref();
+        let with_users = WithUsers {
+            base: self.algorithms.as_ref(),
+            users: &self.users,
+        };
+        with_users.check_names().map_err(Failure::input)?;
+        let algorithms: &dyn Algorithms = &with_users;
         match command {
             Command::Run {
                 scenario,

@@ -24,16 +24,29 @@ pub use scenario::{
 };
 pub use sim::{Contact, Observer, Outcome, SimError, Simulation, Tick, VehicleSample};
 
+use shoal_behavior::planner::{LocalPlanner, SectorPlanner};
 use shoal_behavior::{
     BehaviorError, FollowerPilot, FollowerSetup, LeaderPilot, LeaderSetup, Pilot,
 };
 
-/// The proposed method's pilots for a scenario: the leader, then one follower per slot.
+/// The proposed method's pilots for a scenario: the leader, then one follower per slot, each
+/// with the paper's sector planner.
 pub fn proposed_pilots(scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, BehaviorError> {
+    let planner = SectorPlanner::new(scenario.behavior.planner)?;
+    proposed_pilots_with(scenario, || planner.clone())
+}
+
+/// [`proposed_pilots`] with another local planner: `planner` makes one for each vehicle (it is
+/// handed the sector ranges of `scenario.behavior.planner`'s fan, see
+/// [`LeaderPilot::with_planner`]).
+pub fn proposed_pilots_with<P: LocalPlanner + 'static>(
+    scenario: &Scenario,
+    mut planner: impl FnMut() -> P,
+) -> Result<Vec<Box<dyn Pilot>>, BehaviorError> {
     let mut pilots: Vec<Box<dyn Pilot>> = Vec::with_capacity(scenario.vehicles.len());
     for spec in &scenario.vehicles {
         match spec.slot {
-            None => pilots.push(Box::new(LeaderPilot::new(
+            None => pilots.push(Box::new(LeaderPilot::with_planner(
                 LeaderSetup {
                     id: spec.id,
                     goal: scenario.goal,
@@ -41,15 +54,17 @@ pub fn proposed_pilots(scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, Behav
                     narrow: scenario.narrow.clone(),
                 },
                 scenario.behavior,
+                planner(),
             )?)),
             Some(slot) => pilots.push(Box::new(
-                FollowerPilot::new(
+                FollowerPilot::with_planner(
                     FollowerSetup {
                         id: spec.id,
                         leader: 0,
                         slot,
                     },
                     scenario.behavior,
+                    planner(),
                 )?
                 .with_mission_goal(scenario.goal),
             )),

@@ -1,6 +1,7 @@
 //! Integration tests of the `shoal` binary: what a user sees.
 
 mod sweeps;
+mod user_algorithms;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -22,7 +23,7 @@ pub(crate) fn scratch(name: &str) -> PathBuf {
 }
 
 /// `metrics.json` without its wall-clock figures, which are the only values that vary.
-fn deterministic_metrics(path: &Path) -> serde_json::Value {
+pub(crate) fn deterministic_metrics(path: &Path) -> serde_json::Value {
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let obj = v.as_object_mut().unwrap();
