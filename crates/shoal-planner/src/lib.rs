@@ -2,6 +2,7 @@
 //! and the paper's sector evaluation ([`SectorPlanner`], paper §1). It depends on shoal-geom only;
 //! it never sees the true world, only the sector ranges a scan measured.
 
+pub mod conformance;
 mod corridor;
 mod sector;
 

@@ -1,4 +1,5 @@
 //! Integration tests of shoal-planner.
 
+mod conformance;
 mod corridor;
 mod sector;
