@@ -34,6 +34,7 @@
 
 mod actuator;
 mod autopilot;
+pub mod conformance;
 mod current;
 mod drift;
 mod error;

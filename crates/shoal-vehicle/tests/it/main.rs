@@ -1,6 +1,7 @@
 //! shoal-vehicle's integration tests (one binary, one module per concern).
 
 mod autopilot;
+mod conformance;
 mod current;
 mod drift;
 mod dynamics;
