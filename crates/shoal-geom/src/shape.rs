@@ -622,3 +622,44 @@ fn circle_toi(rel: DVec2, c: f64, dir: DVec2) -> Option<f64> {
     let t = (-b - delta.sqrt()) / a;
     Some(if t <= 0.0 { 0.0 } else { t })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn regular(n: usize, radius: f64) -> Vec<DVec2> {
+        (0..n)
+            .map(|i| DVec2::from_angle(std::f64::consts::TAU * i as f64 / n as f64) * radius)
+            .collect()
+    }
+
+    #[test]
+    fn convex_outlines_are_told_from_the_others() {
+        for n in 3..=12 {
+            let polygon = regular(n, 5.0);
+            assert!(is_convex_ccw(&polygon), "{n}-gon");
+            let obstacle = Obstacle::polygon(&polygon).unwrap();
+            assert_eq!(obstacle.convex_corners().map(<[DVec2]>::len), Some(n));
+        }
+        // A star (every other vertex pulled in) and an L are not convex.
+        for n in [8, 10, 12] {
+            let star: Vec<DVec2> = regular(n, 5.0)
+                .into_iter()
+                .enumerate()
+                .map(|(i, v)| if i % 2 == 1 { v * 0.4 } else { v })
+                .collect();
+            assert!(!is_convex_ccw(&star), "{n}-point star");
+            assert!(Obstacle::polygon(&star).unwrap().convex_corners().is_none());
+        }
+        let l_shape = [
+            (0.0, 0.0),
+            (4.0, 0.0),
+            (4.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 4.0),
+            (0.0, 4.0),
+        ]
+        .map(|(x, y)| DVec2::new(x, y));
+        assert!(!is_convex_ccw(&l_shape));
+    }
+}

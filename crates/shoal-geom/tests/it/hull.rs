@@ -179,6 +179,28 @@ fn heading_through_a_gap_passes_between() {
     ));
 }
 
+#[test]
+fn hulls_just_passed_abeam_are_no_longer_a_gap_ahead() {
+    // Two walls from abeam to 10 m astern, 5 m to port and to starboard: the inner tangents point
+    // straight to either side, an opening of exactly half a turn, which is not narrower than
+    // one: the vehicle is through, not about to pass between them.
+    let port = Hull::from_points(&[DVec2::new(0.0, 5.0), DVec2::new(-10.0, 5.0)]).unwrap();
+    let stbd = Hull::from_points(&[DVec2::new(0.0, -5.0), DVec2::new(-10.0, -5.0)]).unwrap();
+    assert_eq!(
+        port.tangents(DVec2::ZERO).unwrap().right,
+        std::f64::consts::FRAC_PI_2
+    );
+    assert_eq!(
+        stbd.tangents(DVec2::ZERO).unwrap().left,
+        -std::f64::consts::FRAC_PI_2
+    );
+    assert!(!passes_between(DVec2::ZERO, 0.0, &port, &stbd));
+    assert!(!passes_between(DVec2::ZERO, 0.0, &stbd, &port));
+    // A little further back they still are a gap ahead.
+    let from = DVec2::new(-0.5, 0.0);
+    assert!(passes_between(from, 0.0, &port, &stbd));
+}
+
 proptest! {
     #[test]
     fn merging_keeps_every_vertex_within_tolerance(a in points(), b in points()) {

@@ -64,6 +64,84 @@ fn bad_shapes_are_refused_with_the_field() {
 }
 
 #[test]
+fn outlines_that_touch_themselves_are_refused() {
+    // A vertex lying on a non-adjacent edge (the outline pinched to a point on it), in the four
+    // orientations of the axes: the touching is found whichever coordinates it shows in.
+    let pinched = [(0.0, 0.0), (6.0, 0.0), (6.0, 4.0), (3.0, 0.0), (0.0, 4.0)];
+    for (swap, sx, sy) in [
+        (false, 1.0, 1.0),
+        (true, 1.0, 1.0),
+        (false, -1.0, 1.0),
+        (true, 1.0, -1.0),
+    ] {
+        let outline: Vec<DVec2> = pinched
+            .iter()
+            .map(|&(x, y)| {
+                let (x, y) = if swap { (y, x) } else { (x, y) };
+                DVec2::new(sx * x, sy * y)
+            })
+            .collect();
+        assert!(
+            matches!(
+                Obstacle::polygon(&outline),
+                Err(ShapeError::SelfIntersecting { .. })
+            ),
+            "{outline:?} accepted"
+        );
+    }
+    // Two vertices at one place (a figure of eight meeting at a point).
+    let eight = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(4.0, 0.0),
+        DVec2::new(2.0, 2.0),
+        DVec2::new(4.0, 4.0),
+        DVec2::new(0.0, 4.0),
+        DVec2::new(2.0, 2.0),
+    ];
+    assert!(matches!(
+        Obstacle::polygon(&eight),
+        Err(ShapeError::SelfIntersecting { .. })
+    ));
+}
+
+proptest! {
+    /// Four points around a circle joined out of order (a bow tie, or a quadrilateral with one
+    /// corner pulled across) cross themselves, however the outline is started and whichever way
+    /// it runs: the crossing is found whatever the signs of its orientation tests.
+    #[test]
+    fn crossed_outlines_are_refused_in_every_orientation(
+        center in (-50.0..50.0f64, -50.0..50.0f64).prop_map(|(x, y)| DVec2::new(x, y)),
+        angles in prop::collection::vec(0.0..std::f64::consts::TAU, 4),
+        radius in 1.0..30.0f64,
+        start in 0usize..4,
+        reverse in any::<bool>(),
+    ) {
+        let mut angles = angles;
+        angles.sort_by(f64::total_cmp);
+        prop_assume!(angles.windows(2).all(|w| w[1] - w[0] > 0.05));
+        prop_assume!(angles[0] + std::f64::consts::TAU - angles[3] > 0.05);
+        let on_circle: Vec<DVec2> =
+            angles.iter().map(|a| center + DVec2::from_angle(*a) * radius).collect();
+        // Convex order 0, 1, 2, 3; crossed order 0, 2, 1, 3.
+        let mut crossed = vec![on_circle[0], on_circle[2], on_circle[1], on_circle[3]];
+        crossed.rotate_left(start);
+        if reverse {
+            crossed.reverse();
+        }
+        prop_assert!(
+            matches!(Obstacle::polygon(&crossed), Err(ShapeError::SelfIntersecting { .. })),
+            "{:?} accepted", crossed
+        );
+        let mut convex = on_circle.clone();
+        convex.rotate_left(start);
+        if reverse {
+            convex.reverse();
+        }
+        prop_assert!(Obstacle::polygon(&convex).is_ok());
+    }
+}
+
+#[test]
 fn clockwise_polygons_are_stored_counter_clockwise() {
     let cw = [
         DVec2::ZERO,
