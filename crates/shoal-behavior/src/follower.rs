@@ -15,7 +15,7 @@ use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
 use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart, stop_short};
-use crate::steering::{SideMemory, Steer, SteerRequest, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, clear_of_hulls, steer};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -430,8 +430,13 @@ fn inside_turning_circle(pose: &Pose, point: DVec2, radius: f64) -> bool {
         .any(|centre| centre.distance(point) < radius)
 }
 
-impl<P: LocalPlanner> Pilot for FollowerPilot<P> {
-    fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
+impl<P: LocalPlanner> FollowerPilot<P> {
+    /// The decision before the heading guard of [`Pilot::decide`].
+    fn decide_unguarded(
+        &mut self,
+        observation: &Observation<'_>,
+        outbox: &mut Vec<Message>,
+    ) -> Decision {
         let now = observation.time_s;
         let pose = observation.pose;
         self.current = observation.current;
@@ -731,6 +736,22 @@ impl<P: LocalPlanner> Pilot for FollowerPilot<P> {
             status,
             formation: kind,
         }
+    }
+}
+
+impl<P: LocalPlanner> Pilot for FollowerPilot<P> {
+    fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
+        let mut decision = self.decide_unguarded(observation, outbox);
+        // Way on is never commanded at a hull nearer than the safety distance.
+        if decision.command.speed > 0.0 {
+            decision.command.heading = clear_of_hulls(
+                observation.pose.position,
+                decision.command.heading,
+                observation.hulls,
+                self.params.obstacle_safety,
+            );
+        }
+        decision
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {

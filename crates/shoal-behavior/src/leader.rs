@@ -14,7 +14,7 @@ use crate::escape::Escape;
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
 use crate::route::{Route, Router, Side};
 use crate::separation::TurnCheck;
-use crate::steering::{SideMemory, Steer, SteerRequest, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, clear_of_hulls, steer};
 use crate::view::ObstacleView;
 use crate::{
     BehaviorKind, Command, Decision, FailureKind, Observation, Pilot, PilotFailure, PilotStatus,
@@ -392,8 +392,13 @@ impl<P: LocalPlanner> LeaderPilot<P> {
     }
 }
 
-impl<P: LocalPlanner> Pilot for LeaderPilot<P> {
-    fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
+impl<P: LocalPlanner> LeaderPilot<P> {
+    /// The decision before the heading guard of [`Pilot::decide`].
+    fn decide_unguarded(
+        &mut self,
+        observation: &Observation<'_>,
+        outbox: &mut Vec<Message>,
+    ) -> Decision {
         let now = observation.time_s;
         let pose = observation.pose;
         for message in observation.inbox {
@@ -621,6 +626,22 @@ impl<P: LocalPlanner> Pilot for LeaderPilot<P> {
             status,
             formation: Some(self.current.kind()),
         }
+    }
+}
+
+impl<P: LocalPlanner> Pilot for LeaderPilot<P> {
+    fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
+        let mut decision = self.decide_unguarded(observation, outbox);
+        // Way on is never commanded at a hull nearer than the safety distance.
+        if decision.command.speed > 0.0 {
+            decision.command.heading = clear_of_hulls(
+                observation.pose.position,
+                decision.command.heading,
+                observation.hulls,
+                self.params.obstacle_safety,
+            );
+        }
+        decision
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {

@@ -11,6 +11,7 @@ pub use shoal_formation as formation;
 pub use shoal_planner as planner;
 
 mod config;
+pub mod conformance;
 mod escape;
 mod follower;
 mod leader;

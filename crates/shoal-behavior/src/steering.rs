@@ -415,6 +415,38 @@ fn trapped(
     Steer::Trapped { heading, speed }
 }
 
+/// Steps, rad, in which a commanded heading is moved off a hull (5 deg).
+const CLEAR_STEP: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// The commanded heading, or the heading nearest it (in 5 deg steps, either side) along which no
+/// perceived hull lies within `safety` of `position`: safety before everything else, a vehicle is
+/// never pointed at an obstacle it knows is nearer than its safety distance. A turn chosen for
+/// its predicted track (hard over, toward the roomier side) may set a heading that points at a
+/// hull the turn itself passes inside of; with the rudder hard over either way, the nearest
+/// clear heading on the way makes the same turn. Where every heading meets a hull (boxed in),
+/// the command stands.
+pub(crate) fn clear_of_hulls(
+    position: DVec2,
+    heading: f64,
+    hulls: &[shoal_geom::Hull],
+    safety: f64,
+) -> f64 {
+    let blocked = |h: f64| shoal_geom::range_along(position, h, hulls, safety).is_some();
+    if !blocked(heading) {
+        return heading;
+    }
+    let steps = (std::f64::consts::PI / CLEAR_STEP).round() as usize;
+    for k in 1..=steps {
+        for side in [1.0, -1.0] {
+            let candidate = wrap_angle(heading + side * k as f64 * CLEAR_STEP);
+            if !blocked(candidate) {
+                return candidate;
+            }
+        }
+    }
+    heading
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

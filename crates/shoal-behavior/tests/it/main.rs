@@ -8,6 +8,7 @@
 mod config;
 mod follower;
 mod leader;
+mod pilot_conformance;
 mod planner_seam;
 mod properties;
 
