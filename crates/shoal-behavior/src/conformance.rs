@@ -36,6 +36,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 
 use shoal_formation::Formation;
+use shoal_geom::seeded::SplitMix64;
 use shoal_geom::{DVec2, Obstacle, Pose, heading_vector, range_along, wrap_angle};
 
 use crate::message::{LeaderBroadcast, MemberState, Message, MessageBody};
@@ -73,7 +74,7 @@ impl std::error::Error for Violation {}
 /// through the drawn fields and checks every decision against the rules, `safety` the distance
 /// in metres the pilot must keep its heading clear of a perceived hull.
 pub fn check(mut make: impl FnMut() -> Box<dyn Pilot>, safety: f64) -> Result<(), Violation> {
-    let mut rng = SplitMix(0x9170_7001);
+    let mut rng = SplitMix64::new(0x9170_7001);
     for field in 0..FIELDS {
         let obstacles = field_of(&mut rng, field);
         let mut scan = ScriptedScan::new(obstacles, RANGE, SECTORS);
@@ -144,7 +145,7 @@ fn fail(rule: &'static str, detail: String) -> Violation {
 }
 
 /// Cylinders of 1–8 m ahead of the start (none within 15 m of it), some fields dense.
-fn field_of(rng: &mut SplitMix, field: usize) -> Vec<Obstacle> {
+fn field_of(rng: &mut SplitMix64, field: usize) -> Vec<Obstacle> {
     let count = 3 + (rng.unit() * if field.is_multiple_of(4) { 40.0 } else { 12.0 }) as usize;
     (0..count)
         .filter_map(|_| {
@@ -158,7 +159,7 @@ fn field_of(rng: &mut SplitMix, field: usize) -> Vec<Obstacle> {
 }
 
 /// The leader's broadcast and a follower's report, now and then garbage.
-fn inbox(rng: &mut SplitMix, t: f64, leader: Pose) -> Vec<Message> {
+fn inbox(rng: &mut SplitMix64, t: f64, leader: Pose) -> Vec<Message> {
     let mut messages = vec![Message {
         from: 0,
         sent_at_s: t,
@@ -192,19 +193,4 @@ fn inbox(rng: &mut SplitMix, t: f64, leader: Pose) -> Vec<Message> {
         messages.push(report(Pose::new(p, 0.0), 2, t));
     }
     messages
-}
-
-/// A small fixed-seed generator (SplitMix64).
-struct SplitMix(u64);
-
-impl SplitMix {
-    /// A number in [0, 1).
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
 }

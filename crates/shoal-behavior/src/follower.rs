@@ -15,7 +15,7 @@ use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
 use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart, stop_short};
-use crate::steering::{SideMemory, Steer, SteerRequest, clear_of_hulls, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, guarded, steer};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -741,17 +741,9 @@ impl<P: LocalPlanner> FollowerPilot<P> {
 
 impl<P: LocalPlanner> Pilot for FollowerPilot<P> {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
-        let mut decision = self.decide_unguarded(observation, outbox);
         // Way on is never commanded at a hull nearer than the safety distance.
-        if decision.command.speed > 0.0 {
-            decision.command.heading = clear_of_hulls(
-                observation.pose.position,
-                decision.command.heading,
-                observation.hulls,
-                self.params.obstacle_safety,
-            );
-        }
-        decision
+        let decision = self.decide_unguarded(observation, outbox);
+        guarded(decision, observation, self.params.obstacle_safety)
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {

@@ -14,7 +14,7 @@ use crate::escape::Escape;
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
 use crate::route::{Route, Router, Side};
 use crate::separation::TurnCheck;
-use crate::steering::{SideMemory, Steer, SteerRequest, clear_of_hulls, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, guarded, steer};
 use crate::view::ObstacleView;
 use crate::{
     BehaviorKind, Command, Decision, FailureKind, Observation, Pilot, PilotFailure, PilotStatus,
@@ -631,17 +631,9 @@ impl<P: LocalPlanner> LeaderPilot<P> {
 
 impl<P: LocalPlanner> Pilot for LeaderPilot<P> {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
-        let mut decision = self.decide_unguarded(observation, outbox);
         // Way on is never commanded at a hull nearer than the safety distance.
-        if decision.command.speed > 0.0 {
-            decision.command.heading = clear_of_hulls(
-                observation.pose.position,
-                decision.command.heading,
-                observation.hulls,
-                self.params.obstacle_safety,
-            );
-        }
-        decision
+        let decision = self.decide_unguarded(observation, outbox);
+        guarded(decision, observation, self.params.obstacle_safety)
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {

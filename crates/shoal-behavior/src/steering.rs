@@ -415,6 +415,24 @@ fn trapped(
     Steer::Trapped { heading, speed }
 }
 
+/// `decision` with its heading kept off the perceived hulls ([`clear_of_hulls`]) while it
+/// commands way on: what every pilot of the proposed method applies last.
+pub(crate) fn guarded(
+    mut decision: crate::Decision,
+    observation: &crate::Observation<'_>,
+    safety: f64,
+) -> crate::Decision {
+    if decision.command.speed > 0.0 {
+        decision.command.heading = clear_of_hulls(
+            observation.pose.position,
+            decision.command.heading,
+            observation.hulls,
+            safety,
+        );
+    }
+    decision
+}
+
 /// Steps, rad, in which a commanded heading is moved off a hull (5 deg).
 const CLEAR_STEP: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
@@ -425,12 +443,7 @@ const CLEAR_STEP: f64 = 5.0 * std::f64::consts::PI / 180.0;
 /// hull the turn itself passes inside of; with the rudder hard over either way, the nearest
 /// clear heading on the way makes the same turn. Where every heading meets a hull (boxed in),
 /// the command stands.
-pub(crate) fn clear_of_hulls(
-    position: DVec2,
-    heading: f64,
-    hulls: &[shoal_geom::Hull],
-    safety: f64,
-) -> f64 {
+fn clear_of_hulls(position: DVec2, heading: f64, hulls: &[shoal_geom::Hull], safety: f64) -> f64 {
     let blocked = |h: f64| shoal_geom::range_along(position, h, hulls, safety).is_some();
     if !blocked(heading) {
         return heading;

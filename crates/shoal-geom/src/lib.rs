@@ -10,6 +10,7 @@ mod free_space;
 pub mod hull;
 pub mod math;
 pub mod perception;
+pub mod seeded;
 pub mod shape;
 pub mod sonar;
 pub mod world;

@@ -28,6 +28,7 @@ use std::f64::consts::PI;
 use std::fmt;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+use shoal_geom::seeded::SplitMix64;
 use shoal_geom::{SectorLayout, wrap_angle};
 
 use crate::{HeadingChoice, LocalPlanner, PlanFailure, PlanRequest};
@@ -228,7 +229,7 @@ impl Requests {
 
     /// Open water, one or two obstacles, walls, ranges at the safety distance.
     fn drawn(&self) -> impl Iterator<Item = Case> + '_ {
-        let mut rng = SplitMix(0x5eed_f5a1);
+        let mut rng = SplitMix64::new(0x5eed_f5a1);
         (0..CASES).map(move |_| {
             let n = self.sectors();
             let mut ranges = vec![MAX_RANGE; n];
@@ -257,7 +258,7 @@ impl Requests {
     }
 
     fn blocked(&self) -> impl Iterator<Item = Case> + '_ {
-        let mut rng = SplitMix(0xb10c);
+        let mut rng = SplitMix64::new(0xb10c);
         (0..CASES / 10).map(move |_| {
             let safety = 5.0 + 25.0 * rng.unit();
             Case {
@@ -272,7 +273,7 @@ impl Requests {
     }
 
     fn open(&self) -> impl Iterator<Item = Case> + '_ {
-        let mut rng = SplitMix(0x0fe2);
+        let mut rng = SplitMix64::new(0x0fe2);
         (0..CASES / 10).map(move |_| Case {
             heading: wrap_angle(PI * (2.0 * rng.unit() - 1.0)),
             goal_heading: wrap_angle(PI * (2.0 * rng.unit() - 1.0)),
@@ -317,20 +318,5 @@ impl Requests {
             });
         }
         cases.into_iter()
-    }
-}
-
-/// A small fixed-seed generator (SplitMix64): the kit draws its requests without a dependency.
-struct SplitMix(u64);
-
-impl SplitMix {
-    /// A number in [0, 1).
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
     }
 }

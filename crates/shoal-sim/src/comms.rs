@@ -107,8 +107,8 @@ impl Comms {
             return;
         };
         let mut seq = next.max(self.first_seq);
-        let skip = (seq - self.first_seq) as usize;
-        for b in self.in_flight.iter().skip(skip) {
+        let start = ((seq - self.first_seq) as usize).min(self.in_flight.len());
+        for b in self.in_flight.range(start..) {
             if b.deliver_at_s > now_s + 1e-9 {
                 break;
             }

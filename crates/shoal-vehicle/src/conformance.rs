@@ -25,6 +25,7 @@
 use std::f64::consts::PI;
 use std::fmt;
 
+use shoal_geom::seeded::SplitMix64;
 use shoal_geom::{DVec2, Pose};
 
 use crate::{ActuatorCommand, BodyVelocity, TimeStep, Vehicle, VehicleState};
@@ -93,7 +94,7 @@ pub fn check<V: Vehicle>(
         },
     ];
     for (k, &start) in starts.iter().enumerate() {
-        let mut rng = SplitMix(0x0ea5_0000 + k as u64);
+        let mut rng = SplitMix64::new(0x0ea5_0000 + k as u64);
         let dt = [0.01, 0.05, 0.1][k % 3];
         let step = TimeStep::new(dt).map_err(|e| fail("finite", format!("dt {dt}: {e}")))?;
         let (mut a, mut b) = (make(start), make(start));
@@ -173,7 +174,7 @@ fn batch<V: Vehicle>(make: &mut impl FnMut(VehicleState) -> V) -> Result<(), Vio
         .collect();
     let mut fleet: Vec<V> = starts.iter().map(|&s| make(s)).collect();
     let mut alone: Vec<V> = starts.iter().map(|&s| make(s)).collect();
-    let mut rng = SplitMix(0xba7c);
+    let mut rng = SplitMix64::new(0xba7c);
     let step = TimeStep::new(0.05).map_err(|e| fail("batch", e.to_string()))?;
     let current = DVec2::new(0.2, -0.1);
     for n in 0..1200 {
@@ -209,13 +210,13 @@ fn fail(rule: &'static str, detail: String) -> Violation {
 
 /// The drawn commands and currents: a command held for a few seconds, then another.
 struct Inputs<'r> {
-    rng: &'r mut SplitMix,
+    rng: &'r mut SplitMix64,
     cmd: ActuatorCommand,
     current: DVec2,
 }
 
 impl<'r> Inputs<'r> {
-    fn new(rng: &'r mut SplitMix) -> Self {
+    fn new(rng: &'r mut SplitMix64) -> Self {
         Self {
             rng,
             cmd: ActuatorCommand::default(),
@@ -243,20 +244,5 @@ impl<'r> Inputs<'r> {
             }
         }
         (self.cmd, self.current)
-    }
-}
-
-/// A small fixed-seed generator (SplitMix64): the kit draws its inputs without a dependency.
-struct SplitMix(u64);
-
-impl SplitMix {
-    /// A number in [0, 1).
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
     }
 }
