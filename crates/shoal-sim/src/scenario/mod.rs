@@ -5,6 +5,7 @@
 pub mod generate;
 pub mod overrides;
 pub mod raw;
+pub mod reference;
 
 use std::fmt::Display;
 use std::path::Path;

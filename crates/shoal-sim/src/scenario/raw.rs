@@ -1,6 +1,7 @@
 //! The scenario file as written: serde types mirroring the RON, with defaults for everything a
 //! user may leave out. Angles here are in degrees (`*_deg`); validation turns them into radians.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Deserializer, Serialize};
 
 /// A count: a whole number, so that `sectors: 64.5` says so instead of a parser's
@@ -29,7 +30,7 @@ fn whole<'de, D: Deserializer<'de>>(deserializer: D) -> Result<usize, D::Error> 
 pub type RawPoint = (f64, f64);
 
 /// The whole file.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawScenario {
     /// Short name, used for the output folder.
@@ -84,6 +85,7 @@ pub struct RawScenario {
     /// Parameters of the baselines, by algorithm name (`apf: (k_rep: 3000.0)`): read by whoever
     /// builds the baseline pilots; the simulator itself does not look inside.
     #[serde(default)]
+    #[schemars(with = "std::collections::BTreeMap<String, serde_json::Value>")]
     pub baselines: std::collections::BTreeMap<String, ron::Value>,
 }
 
@@ -136,7 +138,7 @@ fn default_trapped_after() -> f64 {
 }
 
 /// Update rates, Hz.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawRates {
     /// Vehicle dynamics and autopilot.
@@ -161,7 +163,7 @@ impl Default for RawRates {
 }
 
 /// The obstacles: listed, generated, or both.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawWorld {
     /// Obstacles given one by one.
@@ -175,7 +177,7 @@ pub struct RawWorld {
 }
 
 /// One obstacle.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub enum RawObstacle {
     /// A cylinder.
@@ -203,7 +205,7 @@ pub enum RawObstacle {
 }
 
 /// A seeded random field of cylinders in a box.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawField {
     /// How many cylinders.
@@ -235,7 +237,7 @@ fn default_keep_clear() -> f64 {
 }
 
 /// A vehicle.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawVehicle {
     /// Leader or follower.
@@ -246,7 +248,7 @@ pub struct RawVehicle {
 }
 
 /// A vehicle's role.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
 pub enum RawRole {
     /// Plans the group's path and chooses the formation.
     Leader,
@@ -255,7 +257,7 @@ pub enum RawRole {
 }
 
 /// The vehicle model.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize, JsonSchema)]
 pub enum RawModel {
     /// The 3-DOF Fossen-form REMUS 100 preset.
     #[default]
@@ -265,7 +267,7 @@ pub enum RawModel {
 }
 
 /// A formation.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub enum RawFormation {
     /// No followers.
@@ -310,7 +312,7 @@ impl RawFormation {
 }
 
 /// The sonar.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawSonar {
     /// Horizontal opening, degrees.
@@ -346,7 +348,7 @@ impl Default for RawSonar {
 }
 
 /// Clustering and memory.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawPerception {
     /// Fixed link distance between consecutive returns, m.
@@ -371,7 +373,7 @@ impl Default for RawPerception {
 }
 
 /// How the planner normalises its goal and risk terms (`shoal_planner::Normalization`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
 pub enum RawNormalization {
     /// By their sums over the sectors, as the paper writes it.
     Sum,
@@ -380,47 +382,82 @@ pub enum RawNormalization {
     Max,
 }
 
-/// The behaviour parameters; see `shoal_behavior::BehaviorParams` for each one's meaning.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+/// The behaviour parameters (the paper's Table 3 and the project's own; the reasons for each
+/// default are in `docs/algorithm.md` and `shoal_behavior::BehaviorParams`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
-#[allow(missing_docs)]
 pub struct RawBehavior {
+    /// alpha: weight of the goal term in the sector score (paper §1).
     pub alpha: f64,
+    /// beta: weight of the risk term in the sector score (paper §1).
     pub beta: f64,
+    /// How the goal and risk terms are normalised.
     pub normalization: RawNormalization,
+    /// Ds: ranges below this count as risk in the sector score, m.
     pub risk_distance: f64,
+    /// V_l: the leader's constant speed, m/s (1.5 in the paper).
     pub leader_speed: f64,
+    /// Slowest a follower is commanded while underway, m/s (never astern).
     pub min_speed: f64,
+    /// Slowest a follower is commanded while avoiding an obstacle, m/s: turning away takes way on.
     pub avoid_min_speed: f64,
+    /// Fastest a follower is commanded, m/s (the REMUS 100's top speed is 2.5).
     pub max_speed: f64,
+    /// epsilon: speed gain on the distance to the target, 1/s.
     pub speed_gain: f64,
+    /// The leader avoids when the range along its goal heading is below this, m.
     pub leader_avoid_range: f64,
+    /// A follower avoids when the range along its target (or current) heading is below this, m.
     pub follower_avoid_range: f64,
+    /// D_min: the vehicle-to-obstacle safety distance, m.
     pub obstacle_safety: f64,
+    /// Added to D_min for the half-width of every vehicle's clearance corridor, m.
     pub clearance_margin: f64,
+    /// d_min: the minimum distance between vehicles, m.
     pub vehicle_spacing: f64,
+    /// The leader's safety distance in the inline formation, m (10 in the paper).
     pub inline_safety: f64,
+    /// T_recover: the fan must be clear this long before the leader restores the original formation, s (40 in the paper).
     pub recover_after_s: f64,
+    /// Followers aim this far ahead of their virtual target along the leader's heading, m.
     pub lookahead: f64,
+    /// A new formation counts as established for a follower within this distance of its slot, m.
     pub established_tolerance: f64,
+    /// The goal (or the slot at the goal) is reached within this distance, m.
     pub arrival_radius: f64,
+    /// Following: a point of the leader's track is passed within this distance, m.
     pub waypoint_radius: f64,
+    /// The radius of the vehicle's tightest turn as its pilot predicts it, m (the REMUS 100 turns on about 20 m at full rudder).
     pub turning_radius: f64,
+    /// Below this speed the predicted turning circle widens as `steerage_speed / speed`, m/s.
     pub steerage_speed: f64,
+    /// How fast the pilot predicts the vehicle changes speed, m/s².
     pub speed_rate: f64,
+    /// A vehicle with its thrust cut is predicted to slow by at most `coast_drag · speed²`, 1/m.
     pub coast_drag: f64,
+    /// How far ahead keeping apart predicts the tracks, s.
     pub separation_horizon_s: f64,
     /// Formation deviation below which the formation counts as recovered, m (7.5 in the paper).
     pub recovery_threshold: f64,
+    /// Margin kept beyond the safety distance in tight water, m; the narrowest passage is 2 (safety + `tight_margin`).
     pub tight_margin: f64,
+    /// A tight-water heading is taken when it is nearer the goal heading than the full corridor's best by more than this, degrees.
     pub tight_detour_deg: f64,
+    /// In tight water a heading needs this much free travel beyond the safety distance, m.
     pub tight_stop_m: f64,
+    /// Speed in tight water, m/s.
     pub tight_speed: f64,
+    /// The leader has made no progress when its distance to the goal has not come down by `min_progress` in this long, s.
     pub progress_window_s: f64,
+    /// Progress that counts within `progress_window_s`, m.
     pub min_progress: f64,
+    /// Escaping a local minimum along a boundary, the leader travels at most this far on each side, m.
     pub escape_budget_m: f64,
+    /// The leader slows down before a narrow passage until the column has formed, for at most this long, s.
     pub column_wait_s: f64,
+    /// The leader's speed while the column forms, m/s.
     pub column_speed: f64,
+    /// A follower that has heard nothing from its leader for this long goes on alone toward the mission's goal, s.
     pub lost_link_s: f64,
 }
 
@@ -472,7 +509,7 @@ impl Default for RawBehavior {
 }
 
 /// The acoustic link.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RawComms {
     /// Each vehicle sends at most this often, Hz.
@@ -497,7 +534,7 @@ impl Default for RawComms {
 }
 
 /// The ocean current.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub enum RawCurrent {
     /// Still water.
@@ -534,7 +571,7 @@ pub enum RawCurrent {
 /// A seeded procedural world, one family per variant; every field is in `docs/generators.md`
 /// with its unit, default and range. Each draws from its own `seed`, or from the run's seed
 /// when `seed_from_run` is `true` (then `seed` must be left out).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub enum RawGenerator {
     /// A winding channel of sections from the leader's start toward the goal, with land beyond
@@ -723,7 +760,7 @@ pub enum RawGenerator {
 
 /// A constant current a generator draws: a speed uniform in `[0, max_speed_mps]` and a
 /// direction uniform over the circle.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawGeneratedCurrent {
     /// Fastest speed drawn, m/s.

@@ -5,6 +5,7 @@
 mod currents;
 mod determinism;
 mod errors;
+mod format_doc;
 mod fuzz;
 mod fuzz_check;
 mod generators;

@@ -2,7 +2,9 @@
 
 use proptest::prelude::*;
 use shoal_sim::scenario::overrides::{apply, canonical_ron};
-use shoal_sim::scenario::raw::{RawCurrent, RawFormation, RawObstacle, RawScenario};
+use shoal_sim::scenario::raw::{
+    RawCurrent, RawFormation, RawObstacle, RawScenario, with_wide_numbers,
+};
 use shoal_sim::{Override, Scenario, ScenarioError};
 
 use crate::scenario_path;
@@ -25,6 +27,7 @@ const BUNDLED: &[&str] = &[
     "gen-mixed-single",
     "gen-mixed-triangle",
     "gen-mixed-five",
+    "reference",
 ];
 
 fn raw(name: &str) -> RawScenario {
@@ -42,7 +45,8 @@ fn set(raw: &RawScenario, spec: &str) -> Result<RawScenario, String> {
 fn every_bundled_scenario_round_trips_through_its_canonical_text() {
     for name in BUNDLED {
         let raw = raw(name);
-        let back: RawScenario = ron::from_str(&canonical_ron(&raw)).unwrap();
+        // Read as the file reader reads (its numbers in one form each: `with_wide_numbers`).
+        let back: RawScenario = with_wide_numbers(ron::from_str(&canonical_ron(&raw)).unwrap());
         assert_eq!(back, raw, "{name}");
         let scenario = Scenario::validate(raw.clone(), name).unwrap();
         let again = Scenario::from_ron(&scenario.canonical_ron(), name).unwrap();
