@@ -287,10 +287,11 @@ fn committed(terms: &[SectorTerms], request: &SteerRequest, decision: f64) -> f6
 /// The planner's `decision` heading (kept on the committed side, see [`committed`]), unless
 /// the turn the vehicle needs to come round to it would take it inside the corridor; then the
 /// best-scoring admissible sector whose turn does not. If no turn keeps the corridor, the
-/// admissible heading whose turn keeps farthest from the obstacle points, or the planner's own
-/// where it keeps nearly as far ([`FALLBACK_SLACK_M`]); and `None` when even the farthest would
-/// touch ([`TRAPPED_CONTACT_M`]): no heading the planner offers is a way out the vehicle can
-/// turn onto, and it is trapped.
+/// heading whose turn keeps farthest from the obstacle points among the admissible ones and a
+/// hard turn to either side, or the planner's own where it keeps nearly as far
+/// ([`FALLBACK_SLACK_M`]); and `None` when even the farthest would touch
+/// ([`TRAPPED_CONTACT_M`]): no heading is a way out the vehicle can turn onto, and it is
+/// trapped.
 fn turnable(
     terms: &[SectorTerms],
     turns: &mut TurnCheck,
@@ -322,10 +323,13 @@ fn turnable(
     };
     let own = least(decision);
     let mut best = (decision, own);
-    for t in ranked {
-        let c = least(t.heading);
+    // The hard turns either way, beyond the fan: the straight leg after a turn to the fan's
+    // edge may run into what a turn with the rudder held over passes.
+    let hard = [FRAC_PI_2, -FRAC_PI_2].map(|turn| wrap_angle(request.pose.heading + turn));
+    for heading in ranked.iter().map(|t| t.heading).chain(hard) {
+        let c = least(heading);
         if c > best.1 {
-            best = (t.heading, c);
+            best = (heading, c);
         }
     }
     if own >= TRAPPED_CONTACT_M && own >= best.1 - FALLBACK_SLACK_M {
@@ -493,6 +497,62 @@ mod tests {
             Steer::Trapped { heading, .. } => side_of(heading, pose.heading),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// Where no admissible heading's turn keeps the corridor, a hard turn beyond the fan is
+    /// weighed with them: heading east at 1.5 m/s with obstacles dead ahead and where the
+    /// straight leg after a turn to 20 degrees to starboard runs, a turn with the rudder held
+    /// over passes them (before, every admissible heading came within a metre and the vehicle was
+    /// trapped; in dense clutter leaders took tracks predicted 2-5 m from a cylinder).
+    #[test]
+    fn a_hard_turn_is_weighed_where_no_admissible_turn_keeps_the_corridor() {
+        let params = BehaviorParams::default();
+        let pose = Pose::new(p(0.0, 0.0), 0.0);
+        let mut points = Vec::new();
+        for i in 0..8 {
+            let a = f64::from(i) * std::f64::consts::TAU / 8.0;
+            points.push(p(15.0 + a.cos(), a.sin()));
+            points.push(p(20.5 + a.cos(), -5.9 + a.sin()));
+        }
+        let term = |deg: f64, score: f64| SectorTerms {
+            heading: deg.to_radians(),
+            range: 60.0,
+            goal: 0.0,
+            dist: 0.0,
+            goal_norm: 0.0,
+            dist_norm: 0.0,
+            score,
+            admissible: true,
+        };
+        let terms = [term(0.0, 1.0), term(-20.0, 0.5)];
+        let request = SteerRequest {
+            pose,
+            speed: 1.5,
+            command_speed: 1.5,
+            goal_heading: 0.0,
+            safety: params.obstacle_safety,
+            tight_safety: params.obstacle_safety,
+            max_range: 60.0,
+            side: None,
+            trapped_turn: None,
+            current: DVec2::ZERO,
+        };
+        let mut limits = params.separation_limits(params.min_speed);
+        limits.clearance = params.corridor_half_width();
+        let mut turns = TurnCheck::new(&pose, request.speed, &points, &limits);
+        for t in &terms {
+            let least = turns.least_clearance(Command {
+                speed: 1.5,
+                heading: t.heading,
+            });
+            assert!(least < TRAPPED_CONTACT_M, "{}: {least}", t.heading);
+        }
+        let chosen = turnable(&terms, &mut turns, &request, 0.0).expect("a way out");
+        assert!(
+            (chosen.abs() - FRAC_PI_2).abs() < 1e-9,
+            "{}",
+            chosen.to_degrees()
+        );
     }
 
     /// A hard turn (the rudder over) is remembered as the way the vehicle is turning, so that,
