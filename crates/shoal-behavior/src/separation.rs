@@ -404,6 +404,32 @@ impl TurnCheck {
         }
         least.sqrt()
     }
+    /// How far the vehicle under `command` sails before its track first comes within `contact`
+    /// of an obstacle point within reach, m, over the first `limits.clear_ahead` metres (all of
+    /// them when it never does): among manoeuvres that all touch, the one with the most water
+    /// before it.
+    pub fn room(&mut self, command: Command, contact: f64) -> f64 {
+        let limits = self.prediction.limits;
+        if self.near.is_empty() {
+            return limits.clear_ahead;
+        }
+        self.prediction
+            .predict_for(command, limits.clear_ahead + 1.0);
+        let c2 = contact * contact;
+        let mut travelled = 0.0;
+        let mut previous = self.prediction.pose.position;
+        for position in &self.prediction.track {
+            travelled += position.distance(previous);
+            previous = *position;
+            if any_within(&self.near, *position, c2) {
+                return travelled;
+            }
+            if travelled >= limits.clear_ahead {
+                break;
+            }
+        }
+        travelled.min(limits.clear_ahead)
+    }
 }
 
 /// The least squared distance from `center` to any of `points` (infinity for none), with four

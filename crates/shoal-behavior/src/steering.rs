@@ -342,14 +342,26 @@ fn turnable(
 /// keeps farther from the obstacles by less than this, m.
 const FALLBACK_SLACK_M: f64 = 1.0;
 
-/// The turn check over the whole predicted track from the request's pose: as far as the
-/// vehicle could get within the prediction's horizon.
+/// The turn check for a trapped vehicle's manoeuvres: each predicted track is judged over the
+/// same length of water, as far as the avoidance speed takes the vehicle within the
+/// prediction's horizon, and the horizon is stretched so that the minimum speed gets as far.
+/// Judged over the same time instead, the slow turn would always look the safer one because
+/// it is looked at over less of its path, although it is the wider (a rudder's force goes with
+/// the square of the speed) and the vehicle will sail the rest of it. A coasting track that
+/// stops, or drifts with the current, is followed over the stretched horizon.
 fn whole_track(request: &SteerRequest, view: &ObstacleView, params: &BehaviorParams) -> TurnCheck {
     let mut limits = params.separation_limits(params.min_speed);
-    limits.clear_ahead = limits.max_speed.max(request.speed) * limits.horizon_s;
+    let slowest = params.min_speed.max(MIN_JUDGED_SPEED);
+    let fastest = params.avoid_min_speed.max(params.min_speed);
+    limits.clear_ahead = fastest * limits.horizon_s;
+    limits.horizon_s *= fastest / slowest;
     limits.current = request.current;
     TurnCheck::new(&request.pose, request.speed, view.points(), &limits)
 }
+
+/// The slowest speed a trapped manoeuvre's track is stretched for, m/s: a minimum speed near
+/// zero would stretch the prediction without bound.
+const MIN_JUDGED_SPEED: f64 = 0.25;
 
 /// No admissible heading even in tight water. A vehicle without brakes cannot stop where it
 /// is: with the thrust cut it coasts on, straight, for metres, and without steerage. So it keeps
@@ -389,6 +401,9 @@ fn trapped(
             .trapped_turn
             .is_some_and(|turn| side_of(command.heading, pose.heading) == turn)
     };
+    // A track that keeps off every obstacle ranks above any that touches, by how far off it
+    // keeps; among tracks that touch, the one with the most water before it touches ranks
+    // first (the next decisions, and what the sonar sees meanwhile, may still find a way).
     let (best, least, _) = steerage
         .into_iter()
         .map(|command| {
@@ -398,11 +413,23 @@ fn trapped(
             } else {
                 0.0
             };
-            (command, least, least + credit)
+            let keeps = least >= TRAPPED_CONTACT_M;
+            let measure = if keeps {
+                least
+            } else {
+                turns.room(command, TRAPPED_CONTACT_M)
+            };
+            (command, least, (keeps, measure + credit))
         })
         .fold(
-            (steerage[0], f64::NEG_INFINITY, f64::NEG_INFINITY),
-            |best, c| if c.2 > best.2 { c } else { best },
+            (steerage[0], f64::NEG_INFINITY, (false, f64::NEG_INFINITY)),
+            |best, c| {
+                if c.2.0 > best.2.0 || (c.2.0 == best.2.0 && c.2.1 > best.2.1) {
+                    c
+                } else {
+                    best
+                }
+            },
         );
     // Only when even the best turn would touch is cutting the thrust weighed (the vehicle
     // coasts on, turning less and less as it slows), and taken if its track keeps farther off.
