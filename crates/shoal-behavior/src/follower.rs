@@ -484,6 +484,12 @@ impl<P: LocalPlanner> FollowerPilot<P> {
         // stopped leader off, the slots at the goal stay.
         if broadcast.arrived && self.arrived_leader.is_none() {
             self.arrived_leader = Some(broadcast.track_pose());
+            // A column arrives in the order its members are in now: a follower that fell
+            // behind (cut off, or late to the column) takes the last place rather than one it
+            // would have to pass the others, stopped, to reach.
+            if formation.kind() == FormationKind::Inline {
+                self.rank_pending = true;
+            }
         }
         // Where the leader is now: the vehicle to keep apart from (and to mask from the sonar).
         let leader_now = extrapolate(&broadcast.track_pose(), leader_speed, now - sent_at);
@@ -602,8 +608,13 @@ impl<P: LocalPlanner> FollowerPilot<P> {
 
         let mut status = PilotStatus::Underway;
         let mut avoid_toward = None;
+        // The column is followed along the leader's track while the leader is under way, or
+        // stopped with this follower's place still ahead; a place the follower has passed (it
+        // was catching up when the leader stopped) is come back to like any slot at rest,
+        // outside the turning circles, rather than pressed on toward the vehicles ahead.
         let (mut command, mut behavior) = if formation.kind() == FormationKind::Inline
             && self.established
+            && (!broadcast.arrived || along > 0.0)
         {
             match self.follow(&pose, &leader, slot.distance, leader_speed) {
                 Some(command) => (command, BehaviorKind::Follow),

@@ -237,6 +237,23 @@ impl<P: LocalPlanner> LeaderPilot<P> {
         self.params.narrowest_passage(safety)
     }
 
+    /// How far from the goal the leader must still be to recover the original formation from a
+    /// formed column, m: the followers need about a turning circle's diameter to move sideways
+    /// into their slots, and the farthest slot's distance to fall back or catch up on the way.
+    /// Nearer the goal a formed column arrives as a column: a reform begun a few metres before
+    /// the goal left followers stopped where the leader stopped, pointed at it, with no way
+    /// forward that keeps d_min. A column that is not formed (a follower fell behind) recovers
+    /// as before: the original slots are nearer the leader than the column's last places.
+    pub fn reform_way(&self) -> f64 {
+        let farthest = self
+            .original
+            .slots()
+            .iter()
+            .map(|slot| slot.distance)
+            .fold(0.0, f64::max);
+        farthest + 2.0 * self.params.turning_radius
+    }
+
     /// Whether every slot of the current formation has a follower near it.
     fn column_formed(&self, now: f64, pose: &Pose) -> bool {
         let tolerance = self.params.established_tolerance;
@@ -603,7 +620,9 @@ impl<P: LocalPlanner> LeaderPilot<P> {
                 {
                     self.switch_to(self.narrow.clone(), now);
                 }
-            } else if now - self.last_obstacle_s >= self.params.recover_after_s {
+            } else if now - self.last_obstacle_s >= self.params.recover_after_s
+                && (rho >= self.reform_way() || !self.column_formed(now, &pose))
+            {
                 self.switch_to(self.original.clone(), now);
             }
         }

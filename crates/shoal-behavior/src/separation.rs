@@ -405,9 +405,9 @@ impl TurnCheck {
         least.sqrt()
     }
     /// How far the vehicle under `command` sails before its track first comes within `contact`
-    /// of an obstacle point within reach, m, over the first `limits.clear_ahead` metres (all of
-    /// them when it never does): among manoeuvres that all touch, the one with the most water
-    /// before it.
+    /// of an obstacle point within reach, m, over the first `limits.clear_ahead` metres (when it
+    /// never does: all it sails within the horizon, or `clear_ahead` with no points near):
+    /// among manoeuvres that all touch, the one with the most water before it.
     pub fn room(&mut self, command: Command, contact: f64) -> f64 {
         let limits = self.prediction.limits;
         if self.near.is_empty() {
@@ -738,6 +738,43 @@ mod tests {
             clear_ahead: 20.0,
             current: DVec2::ZERO,
         }
+    }
+
+    /// The water before contact: straight at a point 12 m ahead, the track first comes within
+    /// 1 m of it after about 11 m; turned away from it, never: all it sails in the 15 s horizon.
+    #[test]
+    fn room_is_the_water_sailed_before_contact() {
+        let point = [DVec2::new(12.0, 0.0)];
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let mut turns = TurnCheck::new(&pose, 1.0, &point, &limits());
+        let ahead = turns.room(
+            Command {
+                speed: 1.0,
+                heading: 0.0,
+            },
+            1.0,
+        );
+        assert!((10.5..=11.5).contains(&ahead), "{ahead}");
+        let away = turns.room(
+            Command {
+                speed: 1.0,
+                heading: std::f64::consts::PI,
+            },
+            1.0,
+        );
+        assert!((away - 15.0).abs() < 0.1, "{away}");
+        // No obstacle points: all of it.
+        let mut open = TurnCheck::new(&pose, 1.0, &[], &limits());
+        assert_eq!(
+            open.room(
+                Command {
+                    speed: 1.0,
+                    heading: 0.0
+                },
+                1.0
+            ),
+            20.0
+        );
     }
 
     /// A wall 13 m to port, the vehicle heading along it at 1 m/s: clear in still water, and

@@ -526,6 +526,47 @@ mod tests {
         }
     }
 
+    /// A trapped vehicle judges its turns over the same length of water: creeping at 0.6 m/s
+    /// toward a long wall 30 m ahead, the turn at the minimum speed (0.5 m/s) is the wider one
+    /// and runs nearer the wall over 25 m of track than the turn at the avoidance speed, so the
+    /// avoidance speed is chosen. Judged over the same 25 s instead, the slow turn covered half
+    /// the water, looked the safer, and was chosen (in dense clutter, leaders crept at 0.5 m/s
+    /// into cylinders seen dead ahead).
+    #[test]
+    fn a_trapped_vehicle_judges_its_turns_over_the_same_length_of_water() {
+        let params = BehaviorParams::default();
+        let walls = vec![Obstacle::rect(p(31.0, 0.0), p(1.0, 80.0), 0.0).expect("rect")];
+        let mut sonar = ScriptedScan::new(walls, 60.0, 64);
+        let pose = Pose::new(p(0.0, 0.0), 0.0);
+        let (scan, hulls) = sonar.ping(0.0, &pose, &[]);
+        let mut view = ObstacleView::default();
+        view.update(&scan, &hulls, &[], 100.0);
+        let request = SteerRequest {
+            pose,
+            speed: 0.6,
+            command_speed: 0.6,
+            goal_heading: 0.0,
+            safety: params.obstacle_safety,
+            tight_safety: params.obstacle_safety,
+            max_range: 60.0,
+            side: None,
+            trapped_turn: None,
+            current: DVec2::ZERO,
+        };
+        match trapped(&[], &view, &request, &params) {
+            Steer::Trapped { heading, speed } => {
+                assert_eq!(
+                    speed,
+                    params.avoid_min_speed,
+                    "heading {}",
+                    heading.to_degrees()
+                );
+                assert!(angle_diff(heading, 0.0).abs() > 1.0, "a turn: {heading}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
     /// Where no admissible heading's turn keeps the corridor, a hard turn beyond the fan is
     /// weighed with them: heading east at 1.5 m/s with obstacles dead ahead and where the
     /// straight leg after a turn to 20 degrees to starboard runs, a turn with the rudder held

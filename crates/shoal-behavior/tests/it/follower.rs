@@ -814,3 +814,103 @@ fn an_arrived_leader_that_coasts_on_is_known_where_it_is() {
         "the leader is known at {known:?}"
     );
 }
+
+/// A column arrives in the order its members are in when the leader arrives: follower 1 was
+/// behind follower 2 when the column was commanded (so it took the second place), but follower 2
+/// has fallen far behind since; at the leader's arrival follower 1, at the first place, holds
+/// there (before, it kept the second place and would have had to pass follower 2, stopped, to
+/// reach it).
+#[test]
+fn a_column_arrives_in_the_order_it_is_in_when_the_leader_arrives() {
+    let inline = Arc::new(Formation::paper_inline());
+    let leader = Pose::new(p(100.0, 0.0), 0.0);
+    let mut pilot = follower();
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    let behind = Pose::new(p(70.0, 0.0), 0.0);
+    let ahead = Pose::new(p(85.0, 0.0), 0.0);
+    let triangle = Arc::new(triangle());
+    tick(
+        &mut pilot,
+        &mut sonar,
+        0.0,
+        behind,
+        1.5,
+        &[leader, ahead],
+        &[broadcast_at(0.0, leader, &triangle, 0, false)],
+    );
+    // The column is commanded with follower 2 ahead.
+    tick(
+        &mut pilot,
+        &mut sonar,
+        0.5,
+        behind,
+        1.5,
+        &[leader, ahead],
+        &[
+            member(2, 0.5, ahead, 1.5),
+            broadcast_at(0.5, leader, &inline, 1, false),
+        ],
+    );
+    let first_place = virtual_target(&leader, &inline.slots()[0]).position;
+    let at_first = Pose::new(first_place + p(0.5, 0.0), 0.0);
+    let fallen_back = Pose::new(p(40.0, 0.0), 0.0);
+    let d = tick(
+        &mut pilot,
+        &mut sonar,
+        1.0,
+        at_first,
+        0.5,
+        &[leader, fallen_back],
+        &[
+            broadcast_at(1.0, leader, &inline, 1, true),
+            member(2, 1.0, fallen_back, 1.5),
+        ],
+    )
+    .decision;
+    assert_eq!(d.status, PilotStatus::Arrived, "{d:?}");
+    assert_eq!(d.command.speed, 0.0);
+}
+
+/// A column follower that has passed its place when the leader arrives (it was catching up)
+/// does not follow the track on toward the stopped leader: it comes back to its place like any
+/// slot at rest.
+#[test]
+fn a_column_follower_past_its_place_at_the_leaders_arrival_does_not_press_on() {
+    let inline = Arc::new(Formation::paper_inline());
+    let mut pilot = follower();
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    // Established in the column behind a leader sailing east.
+    let mut inbox = Vec::new();
+    for k in 0..=20 {
+        let t = f64::from(k);
+        let leader = Pose::new(p(70.0 + 1.5 * t, 0.0), 0.0);
+        inbox.push(broadcast_at(t, leader, &inline, 0, false));
+        let place = virtual_target(&leader, &inline.slots()[0]).position;
+        let d = tick(
+            &mut pilot,
+            &mut sonar,
+            t,
+            Pose::new(place, 0.0),
+            1.5,
+            &[leader],
+            &inbox,
+        )
+        .decision;
+        if k == 20 {
+            assert_eq!(d.behavior, BehaviorKind::Follow);
+        }
+    }
+    assert!(pilot.established());
+    // The leader stops at x = 100; the follower is 6.5 m past its place (85, 0), beyond the
+    // arrival radius, 8.5 m astern of the leader, at 1 m/s.
+    let leader = Pose::new(p(100.0, 0.0), 0.0);
+    inbox.push(broadcast_at(21.0, leader, &inline, 0, true));
+    let pose = Pose::new(p(91.5, 0.0), 0.0);
+    let d = tick(&mut pilot, &mut sonar, 21.0, pose, 1.0, &[leader], &inbox).decision;
+    assert_ne!(d.behavior, BehaviorKind::Follow, "{d:?}");
+    assert_ne!(d.status, PilotStatus::Arrived);
+    assert!(
+        d.command.speed == 0.0 || d.command.heading.cos() < 0.0,
+        "never on toward the stopped leader: {d:?}"
+    );
+}

@@ -524,3 +524,73 @@ fn false_returns_in_open_water_do_not_hold_the_column() {
         "back in the triangle only at t = {back_at}"
     );
 }
+
+/// Drives a leader through the 25 m gap toward `goal` with its two followers reporting from
+/// their column places (when `column`) or not at all, and returns the formation it commanded at
+/// each tick and whether it arrived.
+fn column_to_goal(goal: DVec2, column: bool) -> (Vec<Option<FormationKind>>, bool) {
+    let mut pilot = leader_to(goal);
+    let mut sonar = ScriptedScan::new(gap_world(25.0), SONAR_RANGE, SECTORS);
+    let mut pose = Pose::new(p(0.0, 0.0), 0.0);
+    let mut speed = 1.5;
+    let mut formations = Vec::new();
+    let mut arrived = false;
+    for k in 0..=400 {
+        let t = k as f64 * DT;
+        let inbox: Vec<_> = if column {
+            Formation::paper_inline()
+                .slots()
+                .iter()
+                .enumerate()
+                .map(|(i, slot)| {
+                    let place = shoal_behavior::formation::virtual_target(&pose, slot);
+                    crate::member(i + 1, t, place, speed)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let out = tick(&mut pilot, &mut sonar, t, pose, speed, &[], &inbox);
+        formations.push(out.decision.formation);
+        arrived |= out.decision.status == PilotStatus::Arrived;
+        pose = step(&pose, &out.decision.command, DT);
+        speed = out.decision.command.speed;
+    }
+    (formations, arrived)
+}
+
+/// A formed column near the goal arrives as a column: the T_recover rule would switch back to
+/// the triangle about 40 s past the gap, within the leader's reform way of a goal at x = 180
+/// (a reform begun a few metres before the goal left followers stopped where the leader
+/// stopped, pointed at it, with no way forward that keeps d_min). With the goal far off, or
+/// with a column that is not formed (no follower in its place), the rule switches back.
+#[test]
+fn a_formed_column_near_the_goal_arrives_as_a_column() {
+    let pilot = leader_to(p(180.0, 0.0));
+    assert!((pilot.reform_way() - (25.0 + 2.0 * params().turning_radius)).abs() < 1e-9);
+    let (near, arrived) = column_to_goal(p(180.0, 0.0), true);
+    assert!(arrived, "the leader reaches the goal");
+    assert!(near.contains(&Some(FormationKind::Inline)));
+    let first_inline = near
+        .iter()
+        .position(|f| *f == Some(FormationKind::Inline))
+        .expect("inline");
+    assert!(
+        near[first_inline..]
+            .iter()
+            .all(|f| *f == Some(FormationKind::Inline)),
+        "a formed column near the goal stays a column"
+    );
+    let (unformed, _) = column_to_goal(p(180.0, 0.0), false);
+    assert!(
+        unformed.contains(&Some(FormationKind::Inline))
+            && unformed.last() == Some(&Some(FormationKind::Triangle)),
+        "a column that is not formed recovers the triangle"
+    );
+    let (far, _) = column_to_goal(p(600.0, 0.0), true);
+    assert!(
+        far.contains(&Some(FormationKind::Inline))
+            && far.last() == Some(&Some(FormationKind::Triangle)),
+        "far from the goal the column recovers the triangle"
+    );
+}
