@@ -424,7 +424,7 @@ fn trapped(
         .fold(
             (steerage[0], f64::NEG_INFINITY, (false, f64::NEG_INFINITY)),
             |best, c| {
-                if c.2.0 > best.2.0 || (c.2.0 == best.2.0 && c.2.1 > best.2.1) {
+                if (c.2.0 && !best.2.0) || (c.2.0 == best.2.0 && c.2.1 > best.2.1) {
                     c
                 } else {
                     best

@@ -114,7 +114,7 @@ pub(crate) fn simulate(
     })
 }
 
-/// Writes the four files of a run into `dir`, as one set (see [`output::FileSet`]):
+/// Writes the five files of a run into `dir`, as one set (see [`output::FileSet`]):
 /// `trajectory` already written as the run went.
 pub(crate) fn write_run(
     dir: &Path,
@@ -127,6 +127,7 @@ pub(crate) fn write_run(
     let mut files = output::FileSet::default();
     files.add_staged(trajectory);
     files.add("metrics.json", output::metrics_json(metrics)?);
+    files.add("world.json", output::world_json(scenario)?);
     let scene = shoal_report::SceneOptions {
         algorithm: algorithm.to_string(),
         ..Default::default()
@@ -180,7 +181,7 @@ pub(crate) fn run(
     .map_err(Failure::failed)?;
     say!("{}", shoal_report::summary_table(&run.metrics));
     say!(
-        "wrote {}/{{trajectory.csv, metrics.json, figure.svg, deviation.svg}}",
+        "wrote {}/{{trajectory.csv, metrics.json, world.json, figure.svg, deviation.svg}}",
         dir.display()
     );
     if run.metrics.outcome == "reached" {

@@ -10,7 +10,7 @@ use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
 use shoal_sim::record::FrameSink;
-use shoal_sim::{Frame, Metrics, Recording};
+use shoal_sim::{Frame, Metrics, Recording, Scenario};
 
 /// Writes `contents` to `path` atomically (write a sibling temporary file, then rename).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
@@ -364,6 +364,120 @@ pub fn metrics_json(metrics: &Metrics) -> Result<Vec<u8>, String> {
     let mut text = serde_json::to_vec_pretty(metrics).map_err(|e| e.to_string())?;
     text.push(b'\n');
     Ok(text)
+}
+
+/// `world.json`: the world as it was run (the file's obstacles and any generated ones), the
+/// goal and the vehicles' starts, so that other tools can draw a run without parsing RON or
+/// re-running a generator. Obstacles carry their ids as the messages number them; each has
+/// its exact shape and a closed outline (a circle sampled at 64 points). World frame, metres;
+/// angles in radians counter-clockwise from +x, as in `trajectory.csv`.
+pub fn world_json(scenario: &Scenario) -> Result<Vec<u8>, String> {
+    let obstacles: Vec<WorldObstacle> = scenario
+        .world
+        .obstacles()
+        .iter()
+        .enumerate()
+        .map(|(id, obstacle)| WorldObstacle::of(id, obstacle))
+        .collect();
+    let vehicles = scenario
+        .vehicles
+        .iter()
+        .map(|v| WorldVehicle {
+            id: v.id,
+            role: v.role.name(),
+            start: [v.start.position.x, v.start.position.y],
+            start_heading_rad: v.start.heading,
+        })
+        .collect();
+    let world = WorldFile {
+        scenario: &scenario.name,
+        frame: "world frame: x and y in metres, angles in radians counter-clockwise from +x",
+        goal: [scenario.goal.x, scenario.goal.y],
+        vehicles,
+        obstacles,
+    };
+    let mut text = serde_json::to_vec_pretty(&world).map_err(|e| e.to_string())?;
+    text.push(b'\n');
+    Ok(text)
+}
+
+/// Points on a circle's outline in `world.json`.
+const CIRCLE_OUTLINE_POINTS: usize = 64;
+
+#[derive(serde::Serialize)]
+struct WorldFile<'a> {
+    scenario: &'a str,
+    frame: &'static str,
+    goal: [f64; 2],
+    vehicles: Vec<WorldVehicle>,
+    obstacles: Vec<WorldObstacle>,
+}
+
+#[derive(serde::Serialize)]
+struct WorldVehicle {
+    id: usize,
+    role: &'static str,
+    start: [f64; 2],
+    start_heading_rad: f64,
+}
+
+#[derive(serde::Serialize)]
+struct WorldObstacle {
+    id: usize,
+    #[serde(flatten)]
+    shape: WorldShape,
+    outline: Vec<[f64; 2]>,
+}
+
+#[derive(serde::Serialize)]
+#[serde(tag = "shape", rename_all = "lowercase")]
+enum WorldShape {
+    Circle {
+        center: [f64; 2],
+        radius: f64,
+    },
+    Rect {
+        center: [f64; 2],
+        size: [f64; 2],
+        rotation_rad: f64,
+    },
+    Polygon {
+        vertices: Vec<[f64; 2]>,
+    },
+}
+
+impl WorldObstacle {
+    fn of(id: usize, obstacle: &shoal_sim::shoal_geom::Obstacle) -> Self {
+        use shoal_sim::shoal_geom::ObstacleShape;
+        let xy = |p: &shoal_sim::shoal_geom::DVec2| [p.x, p.y];
+        let shape = match obstacle.shape() {
+            ObstacleShape::Circle { center, radius } => WorldShape::Circle {
+                center: xy(center),
+                radius: *radius,
+            },
+            ObstacleShape::Rect {
+                center,
+                half_extents,
+                rotation,
+            } => WorldShape::Rect {
+                center: xy(center),
+                size: [2.0 * half_extents.x, 2.0 * half_extents.y],
+                rotation_rad: *rotation,
+            },
+            ObstacleShape::Polygon { vertices } => WorldShape::Polygon {
+                vertices: vertices.iter().map(xy).collect(),
+            },
+        };
+        Self {
+            id,
+            shape,
+            outline: obstacle
+                .outline(CIRCLE_OUTLINE_POINTS)
+                .iter()
+                .map(xy)
+                .collect(),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -38,7 +38,7 @@ pub(crate) fn deterministic_metrics(path: &Path) -> serde_json::Value {
 }
 
 #[test]
-fn run_writes_the_four_files_with_the_promised_keys() {
+fn run_writes_the_five_files_with_the_promised_keys() {
     let out = scratch("run");
     let status = shoal()
         .args(["run"])
@@ -57,6 +57,7 @@ fn run_writes_the_four_files_with_the_promised_keys() {
     for file in [
         "trajectory.csv",
         "metrics.json",
+        "world.json",
         "figure.svg",
         "deviation.svg",
     ] {
@@ -147,7 +148,12 @@ fn the_same_scenario_and_seed_give_identical_outputs() {
             .unwrap();
         assert!(s.status.success());
     }
-    for file in ["trajectory.csv", "figure.svg", "deviation.svg"] {
+    for file in [
+        "trajectory.csv",
+        "world.json",
+        "figure.svg",
+        "deviation.svg",
+    ] {
         assert_eq!(
             std::fs::read(a.join(file)).unwrap(),
             std::fs::read(b.join(file)).unwrap(),
@@ -387,4 +393,127 @@ fn an_output_folder_is_written_by_one_run_at_a_time_and_left_clean() {
     assert!(!stale.exists(), "the stale temporary is removed");
     assert!(!lock.exists(), "the lock is released");
     let _ = std::fs::remove_dir_all(dir);
+}
+
+/// `world.json` holds the world as run: a generated field's obstacles (which exist nowhere else
+/// in a file), numbered as the messages number them, each with its shape and a closed outline,
+/// and the goal and starts of the scenario.
+#[test]
+fn run_writes_the_world_as_run_with_generated_obstacles() {
+    let out = scratch("world");
+    let status = shoal()
+        .args(["run"])
+        .arg(scenario("mc-field-single"))
+        .args(["--seed", "3", "--no-timing", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.code() == Some(0) || status.status.code() == Some(3),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let world: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("world.json")).unwrap()).unwrap();
+    assert_eq!(world["scenario"], "mc-field-single");
+    let obstacles = world["obstacles"].as_array().unwrap();
+    assert!(!obstacles.is_empty(), "the generated field is written");
+    for (i, o) in obstacles.iter().enumerate() {
+        assert_eq!(o["id"].as_u64(), Some(i as u64));
+        let shape = o["shape"].as_str().unwrap();
+        assert!(["circle", "rect", "polygon"].contains(&shape), "{shape}");
+        let outline = o["outline"].as_array().unwrap();
+        assert!(outline.len() >= 3, "{o}");
+        if shape == "circle" {
+            // Every outline point lies on the circle.
+            let c = &o["center"];
+            let r = o["radius"].as_f64().unwrap();
+            for q in outline {
+                let dx = q[0].as_f64().unwrap() - c[0].as_f64().unwrap();
+                let dy = q[1].as_f64().unwrap() - c[1].as_f64().unwrap();
+                assert!(((dx * dx + dy * dy).sqrt() - r).abs() < 1e-9);
+            }
+        }
+    }
+    assert_eq!(world["goal"].as_array().unwrap().len(), 2);
+    assert_eq!(world["vehicles"][0]["role"], "leader");
+    // Another seed draws another field.
+    let other = scratch("world-other");
+    shoal()
+        .args(["run"])
+        .arg(scenario("mc-field-single"))
+        .args(["--seed", "4", "--no-timing", "--out"])
+        .arg(&other)
+        .output()
+        .unwrap();
+    assert_ne!(
+        std::fs::read(out.join("world.json")).unwrap(),
+        std::fs::read(other.join("world.json")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&other);
+}
+
+/// docs/outputs.md names every column of `trajectory.csv` and every key of `metrics.json` and
+/// `world.json` that a run writes (the algorithm's own parameters and the behaviour names are
+/// documented where the file format and the behaviours are), so it cannot fall behind them.
+#[test]
+fn docs_outputs_names_every_column_and_key() {
+    let doc = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/outputs.md"),
+    )
+    .unwrap();
+    let out = scratch("outputs-doc");
+    let status = shoal()
+        .args(["run"])
+        .arg(scenario("formation-simple"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(status.status.success());
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let mut missing = Vec::new();
+    for column in csv.lines().next().unwrap().split(',') {
+        if !doc.contains(&format!("| `{column}` |")) {
+            missing.push(format!("trajectory.csv {column}"));
+        }
+    }
+    fn keys(value: &serde_json::Value, skip: &[&str], out: &mut Vec<String>) {
+        match value {
+            serde_json::Value::Object(map) => {
+                for (k, v) in map {
+                    out.push(k.clone());
+                    if !skip.contains(&k.as_str()) {
+                        keys(v, skip, out);
+                    }
+                }
+            }
+            serde_json::Value::Array(items) => {
+                for item in items {
+                    keys(item, skip, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    for (file, skip) in [
+        ("metrics.json", &["parameters", "behavior_time_s"][..]),
+        ("world.json", &[][..]),
+    ] {
+        let value: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join(file)).unwrap()).unwrap();
+        let mut found = Vec::new();
+        keys(&value, skip, &mut found);
+        for key in found {
+            if !doc.contains(&format!("`{key}`")) {
+                missing.push(format!("{file} {key}"));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/outputs.md does not name: {missing:?}"
+    );
+    let _ = std::fs::remove_dir_all(&out);
 }
