@@ -396,7 +396,8 @@ pub fn world_json(scenario: &Scenario) -> Result<Vec<u8>, String> {
         vehicles,
         obstacles,
     };
-    let mut text = serde_json::to_vec_pretty(&world).map_err(|e| e.to_string())?;
+    // Compact: a generated field's outlines run to thousands of points.
+    let mut text = serde_json::to_vec(&world).map_err(|e| e.to_string())?;
     text.push(b'\n');
     Ok(text)
 }
