@@ -404,6 +404,7 @@ impl TurnCheck {
         }
         least.sqrt()
     }
+
     /// How far the vehicle under `command` sails before its track first comes within `contact`
     /// of an obstacle point within reach, m, over the first `limits.clear_ahead` metres (when it
     /// never does: all it sails within the horizon, or `clear_ahead` with no points near):
