@@ -227,8 +227,16 @@ mod tests {
 
     #[test]
     fn defaults_read_as_ron() {
+        // The schema's maps are ordered by key, so a variant's fields come alphabetically; RON
+        // reads struct fields in any order, and the text reads back as the value it shows.
         let v: Value = serde_json::json!({"Triangle": {"distance": 20.0, "angle_deg": 150.0}});
-        assert_eq!(ron_text(&v), "Triangle(distance: 20.0, angle_deg: 150.0)");
+        let text = ron_text(&v);
+        assert_eq!(text, "Triangle(angle_deg: 150.0, distance: 20.0)");
+        let read: super::super::raw::RawFormation = ron::from_str(&text).expect("reads as RON");
+        assert_eq!(
+            read,
+            ron::from_str("Triangle(distance: 20.0, angle_deg: 150.0)").expect("RON")
+        );
         assert_eq!(ron_text(&Value::Null), "None");
         assert_eq!(ron_text(&serde_json::json!([1.0, 2.0])), "(1.0, 2.0)");
     }
