@@ -361,23 +361,9 @@ impl TurnCheck {
         if self.near.is_empty() {
             return true;
         }
-        let limits = self.prediction.limits;
-        self.prediction
-            .predict_for(command, limits.clear_ahead + 1.0);
-        let w2 = limits.clearance * limits.clearance;
-        let mut travelled = 0.0;
-        let mut previous = self.prediction.pose.position;
-        for position in &self.prediction.track {
-            travelled += position.distance(previous);
-            previous = *position;
-            if any_within(&self.near, *position, w2) {
-                return false;
-            }
-            if travelled >= limits.clear_ahead {
-                break;
-            }
-        }
-        true
+        let w2 = self.prediction.limits.clearance * self.prediction.limits.clearance;
+        let near = &self.near;
+        !ahead(&mut self.prediction, command).any(|(_, position)| any_within(near, position, w2))
     }
 
     /// The least distance from the track under `command`, over its first `limits.clear_ahead`
@@ -388,21 +374,11 @@ impl TurnCheck {
         if self.near.is_empty() {
             return f64::INFINITY;
         }
-        let limits = self.prediction.limits;
-        self.prediction
-            .predict_for(command, limits.clear_ahead + 1.0);
-        let mut least = f64::INFINITY;
-        let mut travelled = 0.0;
-        let mut previous = self.prediction.pose.position;
-        for position in &self.prediction.track {
-            travelled += position.distance(previous);
-            previous = *position;
-            least = least.min(least_distance_squared(&self.near, *position));
-            if travelled >= limits.clear_ahead {
-                break;
-            }
-        }
-        least.sqrt()
+        let near = &self.near;
+        ahead(&mut self.prediction, command)
+            .map(|(_, position)| least_distance_squared(near, position))
+            .fold(f64::INFINITY, f64::min)
+            .sqrt()
     }
 
     /// How far the vehicle under `command` sails before its track first comes within `contact`
@@ -410,27 +386,44 @@ impl TurnCheck {
     /// never does: all it sails within the horizon, or `clear_ahead` with no points near):
     /// among manoeuvres that all touch, the one with the most water before it.
     pub fn room(&mut self, command: Command, contact: f64) -> f64 {
-        let limits = self.prediction.limits;
+        let clear_ahead = self.prediction.limits.clear_ahead;
         if self.near.is_empty() {
-            return limits.clear_ahead;
+            return clear_ahead;
         }
-        self.prediction
-            .predict_for(command, limits.clear_ahead + 1.0);
         let c2 = contact * contact;
-        let mut travelled = 0.0;
-        let mut previous = self.prediction.pose.position;
-        for position in &self.prediction.track {
-            travelled += position.distance(previous);
-            previous = *position;
-            if any_within(&self.near, *position, c2) {
+        let near = &self.near;
+        let mut sailed = 0.0;
+        for (travelled, position) in ahead(&mut self.prediction, command) {
+            sailed = travelled;
+            if any_within(near, position, c2) {
                 return travelled;
             }
-            if travelled >= limits.clear_ahead {
-                break;
-            }
         }
-        travelled.min(limits.clear_ahead)
+        sailed.min(clear_ahead)
     }
+}
+
+/// The predicted track under `command` over its first `limits.clear_ahead` metres, each position
+/// with the distance sailed to it (the step that reaches `clear_ahead` included): what the
+/// [`TurnCheck`] questions walk.
+fn ahead<'p>(
+    prediction: &'p mut Prediction<'static>,
+    command: Command,
+) -> impl Iterator<Item = (f64, DVec2)> + 'p {
+    let clear_ahead = prediction.limits.clear_ahead;
+    prediction.predict_for(command, clear_ahead + 1.0);
+    let mut previous = prediction.pose.position;
+    let mut travelled = 0.0;
+    let mut done = false;
+    prediction.track.iter().map_while(move |&position| {
+        if done {
+            return None;
+        }
+        travelled += position.distance(previous);
+        previous = position;
+        done = travelled >= clear_ahead;
+        Some((travelled, position))
+    })
 }
 
 /// The least squared distance from `center` to any of `points` (infinity for none), with four

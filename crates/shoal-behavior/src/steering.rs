@@ -501,17 +501,26 @@ mod tests {
     /// counter-clockwise (positive: its starboard end farther off): whichever way it turns, it
     /// is trapped.
     fn trapped_before_wall(tilt: f64, trapped_turn: Option<f64>) -> f64 {
+        let wall = Obstacle::rect(p(15.0, 0.0), p(1.0, 60.0), tilt).expect("rect");
+        match trapped_east_toward(wall, 1.0, trapped_turn) {
+            Steer::Trapped { heading, .. } => side_of(heading, 0.0),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// What [`trapped`] commands a vehicle at the origin heading east at `speed` (the goal
+    /// east too) that has pinged `obstacle` once with a 60 m, 64-sector sonar.
+    fn trapped_east_toward(obstacle: Obstacle, speed: f64, trapped_turn: Option<f64>) -> Steer {
         let params = BehaviorParams::default();
-        let walls = vec![Obstacle::rect(p(15.0, 0.0), p(1.0, 60.0), tilt).expect("rect")];
-        let mut sonar = ScriptedScan::new(walls, 60.0, 64);
+        let mut sonar = ScriptedScan::new(vec![obstacle], 60.0, 64);
         let pose = Pose::new(p(0.0, 0.0), 0.0);
         let (scan, hulls) = sonar.ping(0.0, &pose, &[]);
         let mut view = ObstacleView::default();
         view.update(&scan, &hulls, &[], 100.0);
         let request = SteerRequest {
             pose,
-            speed: 1.0,
-            command_speed: 1.0,
+            speed,
+            command_speed: speed,
             goal_heading: 0.0,
             safety: params.obstacle_safety,
             tight_safety: params.obstacle_safety,
@@ -520,10 +529,7 @@ mod tests {
             trapped_turn,
             current: DVec2::ZERO,
         };
-        match trapped(&[], &view, &request, &params) {
-            Steer::Trapped { heading, .. } => side_of(heading, pose.heading),
-            other => panic!("{other:?}"),
-        }
+        trapped(&[], &view, &request, &params)
     }
 
     /// A trapped vehicle judges its turns over the same length of water: creeping at 0.6 m/s
@@ -535,25 +541,8 @@ mod tests {
     #[test]
     fn a_trapped_vehicle_judges_its_turns_over_the_same_length_of_water() {
         let params = BehaviorParams::default();
-        let walls = vec![Obstacle::rect(p(31.0, 0.0), p(1.0, 80.0), 0.0).expect("rect")];
-        let mut sonar = ScriptedScan::new(walls, 60.0, 64);
-        let pose = Pose::new(p(0.0, 0.0), 0.0);
-        let (scan, hulls) = sonar.ping(0.0, &pose, &[]);
-        let mut view = ObstacleView::default();
-        view.update(&scan, &hulls, &[], 100.0);
-        let request = SteerRequest {
-            pose,
-            speed: 0.6,
-            command_speed: 0.6,
-            goal_heading: 0.0,
-            safety: params.obstacle_safety,
-            tight_safety: params.obstacle_safety,
-            max_range: 60.0,
-            side: None,
-            trapped_turn: None,
-            current: DVec2::ZERO,
-        };
-        match trapped(&[], &view, &request, &params) {
+        let wall = Obstacle::rect(p(31.0, 0.0), p(1.0, 80.0), 0.0).expect("rect");
+        match trapped_east_toward(wall, 0.6, None) {
             Steer::Trapped { heading, speed } => {
                 assert_eq!(
                     speed,
