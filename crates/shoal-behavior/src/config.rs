@@ -136,8 +136,10 @@ pub struct BehaviorParams {
     /// The leader slows down before a narrow passage until the column has formed behind it, but
     /// no longer than this, s (typical 60).
     pub column_wait_s: f64,
-    /// A follower that has heard nothing from its leader for this long goes on alone, toward
-    /// the mission's goal, s (typical 60: sixty broadcast periods at 1 Hz).
+    /// A vehicle not heard from for this long is presumed lost, s (typical 60: sixty broadcast
+    /// periods at 1 Hz): it is no longer kept apart from, and a follower whose leader falls
+    /// silent goes on alone toward the mission's goal, or takes the lead if it has the lowest id
+    /// of the followers it still hears (see [`crate::FollowerPilot::with_successor`]).
     pub lost_link_s: f64,
     /// The leader's speed while the column forms, m/s (typical 1.0: slower than V_l, so the
     /// followers that must fall back can, at their minimum speed).

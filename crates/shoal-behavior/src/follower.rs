@@ -11,11 +11,12 @@ use shoal_geom::{DVec2, Pose, heading_of, heading_vector};
 use shoal_planner::{LocalPlanner, SectorPlanner, SectorTerms};
 
 use crate::config::{BehaviorError, BehaviorParams};
+use crate::leader::LeaderPilot;
 use crate::message::{
     LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
 };
 use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart, stop_short};
-use crate::steering::{SideMemory, Steer, SteerRequest, guarded, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, guarded, halted_if_blind, steer};
 use crate::view::ObstacleView;
 use crate::{BehaviorKind, Command, Decision, Observation, Pilot, PilotStatus};
 
@@ -78,6 +79,11 @@ pub struct FollowerPilot<P = SectorPlanner> {
     start: Option<DVec2>,
     /// When the vehicle last avoided, and on which side of its goal heading.
     avoid_side: SideMemory,
+    /// The leader this follower becomes if its own is lost (see
+    /// [`FollowerPilot::with_successor`]).
+    successor: Option<Box<LeaderPilot<P>>>,
+    /// Whether it leads the group now: its successor decides.
+    leading: bool,
 }
 
 impl FollowerPilot {
@@ -103,7 +109,7 @@ impl<P: LocalPlanner> FollowerPilot<P> {
             layout: SectorPlanner::new(params.planner)?.layout(),
             params,
             view: ObstacleView::default(),
-            roster: Roster::default(),
+            roster: Roster::forgetting_after(params.lost_link_s),
             others: Vec::new(),
             neighbours: Vec::new(),
             current: DVec2::ZERO,
@@ -119,6 +125,8 @@ impl<P: LocalPlanner> FollowerPilot<P> {
             rank_pending: false,
             arrived_leader: None,
             mission_goal: None,
+            successor: None,
+            leading: false,
             first_decision_s: None,
             start: None,
             avoid_side: SideMemory::default(),
@@ -135,8 +143,74 @@ impl<P: LocalPlanner> FollowerPilot<P> {
         self.trajectory.iter()
     }
 
+    /// Whether a leader's broadcast from `from`, sent at `sent_at_s`, is the one to follow: its
+    /// own leader's; a lower id's (the group's leader is the lowest id that leads: an original
+    /// leader heard again after a blackout); or any other's once its own has been silent for
+    /// `lost_link_s` (a follower that took the lead).
+    /// While it leads itself, only a lower id's broadcast is.
+    fn follows(&self, from: VehicleId, sent_at_s: f64) -> bool {
+        if from == self.setup.id {
+            return false;
+        }
+        if self.leading {
+            return from < self.setup.id;
+        }
+        from <= self.setup.leader
+            || self
+                .leader
+                .as_ref()
+                .is_none_or(|(t, _)| sent_at_s - t > self.params.lost_link_s)
+    }
+
+    /// Whether this follower leads the group at `now`, taking the lead or giving it back: it
+    /// takes it when its leader has been silent for `lost_link_s` while other followers are
+    /// still heard (the link works: the leader is lost) and it has the lowest id of them; it
+    /// gives it back when a lower id is heard leading.
+    fn leads(&mut self, now: f64) -> bool {
+        if self.successor.is_none() {
+            return false;
+        }
+        let lost_link_s = self.params.lost_link_s;
+        let since_news = match (&self.leader, self.first_decision_s) {
+            (Some((sent, _)), _) => now - sent,
+            (None, Some(first)) => now - first,
+            (None, None) => 0.0,
+        };
+        if self.leading {
+            if since_news <= lost_link_s && self.setup.leader < self.setup.id {
+                self.leading = false;
+            }
+        } else if since_news > lost_link_s {
+            let (me, leader) = (self.setup.id, self.setup.leader);
+            let mut others = self
+                .roster
+                .members(now)
+                .map(|(id, _)| id)
+                .filter(|&id| id != leader && id != me)
+                .peekable();
+            self.leading = others.peek().is_some() && others.all(|id| id > me);
+        }
+        self.leading
+    }
+
     fn absorb(&mut self, message: &Message) {
         match &message.body {
+            MessageBody::Leader(_)
+                if message.from != self.setup.leader
+                    && self.follows(message.from, message.sent_at_s) =>
+            {
+                // A new leader: what was known of the old one's track and commands is void.
+                self.setup.leader = message.from;
+                self.leader = None;
+                self.seen_seq = None;
+                self.trajectory.clear();
+                self.column_rank = None;
+                self.rank_pending = false;
+                self.arrived_leader = None;
+                self.established = false;
+                self.reforming = true;
+                self.absorb(message);
+            }
             MessageBody::Leader(broadcast) if message.from == self.setup.leader => {
                 if self
                     .leader
@@ -279,6 +353,23 @@ impl<P: LocalPlanner> FollowerPilot<P> {
 }
 
 impl<P: LocalPlanner> FollowerPilot<P> {
+    /// The leader this follower becomes if its own is lost: one briefed on the mission like the
+    /// group's leader (the goal, both formations), under this follower's id. A follower that
+    /// has heard nothing from its leader for `lost_link_s`, while it still hears other
+    /// followers, takes the lead if its id is the lowest of theirs: its successor decides from
+    /// then on, the others follow its broadcasts, and its own slot stays empty. It gives the
+    /// lead back to a lower id heard leading (a leader that was only out of touch). Without a
+    /// successor a follower never leads.
+    pub fn with_successor(mut self, leader: LeaderPilot<P>) -> Self {
+        self.successor = Some(Box::new(leader));
+        self
+    }
+
+    /// Whether this follower leads the group now (it took over from a lost leader).
+    pub fn is_leading(&self) -> bool {
+        self.leading
+    }
+
     /// The mission's goal, known before launch: a follower that hears nothing from its leader
     /// for `lost_link_s` heads there on its own (without it, it only holds its course, avoiding).
     pub fn with_mission_goal(mut self, goal: DVec2) -> Self {
@@ -440,9 +531,6 @@ impl<P: LocalPlanner> FollowerPilot<P> {
         let now = observation.time_s;
         let pose = observation.pose;
         self.current = observation.current;
-        for message in observation.inbox {
-            self.absorb(message);
-        }
         outbox.push(Message {
             from: self.setup.id,
             sent_at_s: now,
@@ -752,16 +840,31 @@ impl<P: LocalPlanner> FollowerPilot<P> {
 
 impl<P: LocalPlanner> Pilot for FollowerPilot<P> {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
-        // Way on is never commanded at a hull nearer than the safety distance.
-        let decision = self.decide_unguarded(observation, outbox);
+        for message in observation.inbox {
+            self.absorb(message);
+        }
+        if self.leads(observation.time_s)
+            && let Some(leader) = self.successor.as_deref_mut()
+        {
+            return leader.decide(observation, outbox);
+        }
+        // Way on is never commanded at a hull nearer than the safety distance, nor into water a
+        // blind sonar cannot see.
+        let decision = halted_if_blind(self.decide_unguarded(observation, outbox), observation);
         guarded(decision, observation, self.params.obstacle_safety)
     }
 
     fn sector_terms(&self) -> &[SectorTerms] {
-        &self.terms
+        match self.successor.as_deref() {
+            Some(leader) if self.leading => leader.sector_terms(),
+            _ => &self.terms,
+        }
     }
 
     fn known_vehicles(&self) -> &[DVec2] {
-        &self.others
+        match self.successor.as_deref() {
+            Some(leader) if self.leading => leader.known_vehicles(),
+            _ => &self.others,
+        }
     }
 }

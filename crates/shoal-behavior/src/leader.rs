@@ -14,7 +14,7 @@ use crate::escape::Escape;
 use crate::message::{LeaderBroadcast, Message, MessageBody, Roster, VehicleId};
 use crate::route::{Route, Router, Side};
 use crate::separation::TurnCheck;
-use crate::steering::{SideMemory, Steer, SteerRequest, guarded, steer};
+use crate::steering::{SideMemory, Steer, SteerRequest, guarded, halted_if_blind, steer};
 use crate::view::ObstacleView;
 use crate::{
     BehaviorKind, Command, Decision, FailureKind, Observation, Pilot, PilotFailure, PilotStatus,
@@ -162,7 +162,7 @@ impl<P: LocalPlanner> LeaderPilot<P> {
             planner,
             layout: SectorPlanner::new(params.planner)?.layout(),
             view: ObstacleView::default(),
-            roster: Roster::default(),
+            roster: Roster::forgetting_after(params.lost_link_s),
             others: Vec::new(),
             current: original.clone(),
             original,
@@ -444,10 +444,12 @@ impl<P: LocalPlanner> LeaderPilot<P> {
         }
         let interval = self.last_decision_s.map_or(0.0, |t| (now - t).max(0.0));
         self.last_decision_s = Some(now);
-        // Waiting for the column before a narrow passage: slow, and not counted as a stall.
-        let waiting = !Arc::ptr_eq(&self.current, &self.original)
-            && now - self.commanded_s < self.params.column_wait_s
-            && !self.column_formed(now, &pose);
+        // Waiting for the column before a narrow passage: slow, and not counted as a stall; nor
+        // is a halt while the sonar is blind.
+        let waiting = observation.scan.blind
+            || (!Arc::ptr_eq(&self.current, &self.original)
+                && now - self.commanded_s < self.params.column_wait_s
+                && !self.column_formed(now, &pose));
         let stalled_s = self.progress.update(
             now,
             rho,
@@ -650,8 +652,9 @@ impl<P: LocalPlanner> LeaderPilot<P> {
 
 impl<P: LocalPlanner> Pilot for LeaderPilot<P> {
     fn decide(&mut self, observation: &Observation<'_>, outbox: &mut Vec<Message>) -> Decision {
-        // Way on is never commanded at a hull nearer than the safety distance.
-        let decision = self.decide_unguarded(observation, outbox);
+        // Way on is never commanded at a hull nearer than the safety distance, nor into water a
+        // blind sonar cannot see.
+        let decision = halted_if_blind(self.decide_unguarded(observation, outbox), observation);
         guarded(decision, observation, self.params.obstacle_safety)
     }
 

@@ -117,11 +117,14 @@ impl Report {
     }
 }
 
-/// The latest report of each other vehicle, by sender.
-#[derive(Debug, Clone, Default)]
+/// The latest report of each other vehicle, by sender; a vehicle not heard from for
+/// `forget_after_s` is presumed lost and left out of every answer until it is heard again.
+#[derive(Debug, Clone)]
 pub(crate) struct Roster {
     /// In the order the senders were first heard from.
     latest: Vec<(VehicleId, Report)>,
+    /// How long a silent vehicle is still counted, s.
+    forget_after_s: f64,
     /// Each sender's place in `latest` plus one (0: not heard from), by id, for ids below
     /// [`Roster::INDEXED_IDS`]: a report is filed in constant time, not by a search through
     /// everyone heard from (which made each decision linear, and a step quadratic, in the size
@@ -129,9 +132,32 @@ pub(crate) struct Roster {
     place: Vec<u32>,
 }
 
+impl Default for Roster {
+    fn default() -> Self {
+        Self::forgetting_after(f64::INFINITY)
+    }
+}
+
 impl Roster {
     /// Ids indexed directly (a simulation numbers its vehicles from 0, at most 1000).
     const INDEXED_IDS: usize = 1 << 16;
+
+    /// A roster that presumes a vehicle lost after `forget_after_s` of silence.
+    pub(crate) fn forgetting_after(forget_after_s: f64) -> Self {
+        Self {
+            latest: Vec::new(),
+            forget_after_s,
+            place: Vec::new(),
+        }
+    }
+
+    /// The reports of the vehicles heard from within `forget_after_s` of `now_s`.
+    fn heard(&self, now_s: f64) -> impl Iterator<Item = &(VehicleId, Report)> + '_ {
+        let forget = self.forget_after_s;
+        self.latest
+            .iter()
+            .filter(move |(_, r)| now_s - r.sent_at_s <= forget)
+    }
 
     /// Keeps `state` if it is newer than what we have from `from`.
     pub(crate) fn absorb(&mut self, from: VehicleId, sent_at_s: f64, state: MemberState) {
@@ -165,8 +191,7 @@ impl Roster {
     /// Everyone's dead-reckoned position at `now_s`, except `me`, into `out`.
     pub(crate) fn positions(&self, now_s: f64, me: VehicleId, out: &mut Vec<shoal_geom::DVec2>) {
         out.extend(
-            self.latest
-                .iter()
+            self.heard(now_s)
                 .filter(|(id, _)| *id != me)
                 .map(|(_, r)| r.at(now_s).position),
         );
@@ -177,8 +202,7 @@ impl Roster {
         &self,
         now_s: f64,
     ) -> impl Iterator<Item = (VehicleId, shoal_geom::DVec2)> + '_ {
-        self.latest
-            .iter()
+        self.heard(now_s)
             .map(move |(id, r)| (*id, r.at(now_s).position))
     }
 
@@ -186,8 +210,7 @@ impl Roster {
     /// `out`.
     pub(crate) fn neighbours(&self, now_s: f64, me: VehicleId, out: &mut Vec<Neighbour>) {
         out.extend(
-            self.latest
-                .iter()
+            self.heard(now_s)
                 .filter(|(id, _)| *id != me)
                 .map(|(_, r)| Neighbour {
                     position: r.at(now_s).position,

@@ -464,6 +464,32 @@ pub(crate) fn guarded(
     decision
 }
 
+/// `decision`, unless the sonar is blind ([`shoal_geom::Scan::blind`]): then the vehicle does
+/// not go on into water it cannot see, it stops and holds its heading until the sonar sees
+/// again (what it remembers still counts for everything else). An arrived or failed vehicle
+/// keeps its status; any other waits.
+pub(crate) fn halted_if_blind(
+    decision: crate::Decision,
+    observation: &crate::Observation<'_>,
+) -> crate::Decision {
+    use crate::PilotStatus;
+    if !observation.scan.blind {
+        return decision;
+    }
+    crate::Decision {
+        command: crate::Command {
+            speed: 0.0,
+            heading: observation.pose.heading,
+        },
+        behavior: crate::BehaviorKind::Hold,
+        status: match decision.status {
+            status @ (PilotStatus::Arrived | PilotStatus::Failed(_)) => status,
+            _ => PilotStatus::Waiting,
+        },
+        formation: decision.formation,
+    }
+}
+
 /// Steps, rad, in which a commanded heading is moved off a hull (5 deg).
 const CLEAR_STEP: f64 = 5.0 * std::f64::consts::PI / 180.0;
 

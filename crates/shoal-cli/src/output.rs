@@ -351,7 +351,8 @@ fn write_frame_rows<W: std::io::Write>(
         ] {
             record.push(format!("{value:.4}"));
         }
-        record.push(v.behavior.name().to_string());
+        // A lost vehicle decides nothing: its latest behaviour is not what it does.
+        record.push(if v.lost { "lost" } else { v.behavior.name() }.to_string());
         record.push(formation.clone());
         record.push(delta.clone());
         writer.write_record(&record)?;

@@ -16,6 +16,16 @@ use crate::shape::Formation;
 /// Errors: the number of positions is not [`Formation::vehicle_count`], or a position is not
 /// finite.
 pub fn deviation(positions: &[DVec2], formation: &Formation) -> Result<f64, FormationError> {
+    deviation_among(positions, formation, |_| true)
+}
+
+/// [`deviation`] over the pairs of vehicles that are both `present` (by index): the group that
+/// is left when some are lost. Delta is 0 when fewer than two are present.
+pub fn deviation_among(
+    positions: &[DVec2],
+    formation: &Formation,
+    present: impl Fn(usize) -> bool,
+) -> Result<f64, FormationError> {
     if positions.len() != formation.vehicle_count() {
         return Err(FormationError::PositionCount {
             expected: formation.vehicle_count(),
@@ -30,15 +40,16 @@ pub fn deviation(positions: &[DVec2], formation: &Formation) -> Result<f64, Form
         });
     }
     let pairs = formation.desired_distances();
-    if pairs.is_empty() {
-        return Ok(0.0);
-    }
-    let total: f64 = pairs
+    let (total, count) = pairs
         .iter()
+        .filter(|pair| present(pair.first) && present(pair.second))
         .map(|pair| {
             let current = (positions[pair.first] - positions[pair.second]).length();
             (current - pair.distance).abs()
         })
-        .sum();
-    Ok(total / pairs.len() as f64)
+        .fold((0.0, 0usize), |(sum, n), d| (sum + d, n + 1));
+    if count == 0 {
+        return Ok(0.0);
+    }
+    Ok(total / count as f64)
 }

@@ -26,7 +26,7 @@ mod recovery;
 mod shape;
 mod target;
 
-pub use deviation::deviation;
+pub use deviation::{deviation, deviation_among};
 pub use error::FormationError;
 pub use recovery::{DEFAULT_RECOVERY_THRESHOLD, RecoveryTracker};
 pub use shape::{

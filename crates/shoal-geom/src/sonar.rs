@@ -310,6 +310,7 @@ impl Sonar {
     ) {
         let beams = self.beam_bearings.len();
         out.pose = *pose;
+        out.blind = false;
         out.max_range = self.max_range;
         out.layout = Some(self.layout);
         out.beams_per_sector = self.beams_per_sector;
@@ -492,6 +493,9 @@ pub struct Scan {
     pub sector_ranges: Vec<f64>,
     /// The returns in the world frame, in beam order.
     pub hits: Vec<SonarHit>,
+    /// The sonar was blind (a blackout): no beam could return, which is not open water. A
+    /// vehicle knows when its sonar fails.
+    pub blind: bool,
     layout: Option<SectorLayout>,
     beams_per_sector: usize,
     /// Each beam's unit direction in the world frame, as it was cast.
@@ -520,6 +524,16 @@ impl Scan {
     /// ranges, these are the water the ping saw free: each beam's segment up to its range.
     pub fn beam_dirs_in_world(&self) -> &[DVec2] {
         &self.beam_dirs_in_world
+    }
+
+    /// The scan of a blind sonar at the same pose: every beam without a return, and
+    /// [`Scan::blind`] set (a blackout).
+    pub fn blank(&mut self) {
+        self.blind = true;
+        self.beam_ranges.fill(self.max_range);
+        self.beam_hit.fill(false);
+        self.sector_ranges.fill(self.max_range);
+        self.hits.clear();
     }
 
     /// Whether any beam returned an echo: the paper's "obstacle in the field of view".

@@ -53,12 +53,14 @@ impl Comms {
     }
 
     /// Offers the messages a vehicle produced at `now_s`; its latest one goes out if the sender's
-    /// period has passed, the rest are superseded.
+    /// period has passed, the rest are superseded. A vehicle whose entry in `down` is true has
+    /// no link (a blackout): what it sends, and what is sent to it, is lost.
     pub fn send(
         &mut self,
         now_s: f64,
         messages: &mut Vec<Message>,
         positions: &[DVec2],
+        down: &[bool],
         rng: &mut ChaCha8Rng,
     ) {
         let Some(message) = messages.pop() else {
@@ -74,8 +76,13 @@ impl Comms {
         self.last_sent_s[from] = now_s;
         let recipients = positions.len().min(self.next_seq.len());
         let mut missed = Vec::new();
-        // One loss draw per recipient, in id order, whether or not it is in range.
-        if self.config.range_m.is_some() || self.config.loss_probability > 0.0 {
+        let is_down = |id: usize| down.get(id).copied().unwrap_or(false);
+        // One loss draw per recipient, in id order, whether or not it is in range or its link is
+        // down (so a blackout leaves the other draws as they were).
+        if self.config.range_m.is_some()
+            || self.config.loss_probability > 0.0
+            || down.iter().any(|&d| d)
+        {
             for to in 0..recipients {
                 if to == from {
                     continue;
@@ -86,7 +93,7 @@ impl Comms {
                     .is_none_or(|r| positions[from].distance(positions[to]) <= r);
                 let lost = self.config.loss_probability > 0.0
                     && rng.random_bool(self.config.loss_probability);
-                if !in_range || lost {
+                if !in_range || lost || is_down(from) || is_down(to) {
                     missed.push(to);
                 }
             }
@@ -170,6 +177,7 @@ mod plain {
             now_s: f64,
             messages: &mut Vec<Message>,
             positions: &[DVec2],
+            down: &[bool],
             rng: &mut ChaCha8Rng,
         ) {
             let Some(message) = messages.pop() else {
@@ -194,7 +202,7 @@ mod plain {
                     .is_none_or(|r| positions[from].distance(positions[to]) <= r);
                 let lost = self.config.loss_probability > 0.0
                     && rng.random_bool(self.config.loss_probability);
-                if !in_range || lost {
+                if !in_range || lost || down[from] || down[to] {
                     self.lost += 1;
                     continue;
                 }
@@ -236,6 +244,7 @@ mod tests {
             range_m in prop::option::of(10.0..400.0f64),
             decisions in 1usize..30,
             seed in 0u64..1000,
+            down_mask in 0u32..4096,
         ) {
             let config = CommsConfig { period_s, latency_s, loss_probability, range_m };
             let n = positions.len();
@@ -244,7 +253,11 @@ mod tests {
             let (mut rng_a, mut rng_b) =
                 (ChaCha8Rng::seed_from_u64(seed), ChaCha8Rng::seed_from_u64(seed));
             let (mut inbox_a, mut inbox_b) = (Vec::new(), Vec::new());
+            // Some links down for the first half of the decisions (a blackout).
+            let blackout: Vec<bool> = (0..n).map(|i| down_mask & (1 << i) != 0).collect();
+            let up = vec![false; n];
             for k in 0..decisions {
+                let down = if 2 * k < decisions { &blackout } else { &up };
                 let now_s = 0.5 * k as f64;
                 for id in 0..n {
                     shared.deliver(now_s, id, &mut inbox_a);
@@ -258,8 +271,8 @@ mod tests {
                             speed: k as f64,
                         }),
                     };
-                    shared.send(now_s, &mut vec![message.clone()], &positions, &mut rng_a);
-                    plain.send(now_s, &mut vec![message], &positions, &mut rng_b);
+                    shared.send(now_s, &mut vec![message.clone()], &positions, down, &mut rng_a);
+                    plain.send(now_s, &mut vec![message], &positions, down, &mut rng_b);
                 }
             }
             prop_assert_eq!((shared.sent(), shared.lost()), (plain.sent, plain.lost));

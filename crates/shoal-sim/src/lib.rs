@@ -30,7 +30,7 @@ use shoal_behavior::{
 };
 
 /// The proposed method's pilots for a scenario: the leader, then one follower per slot, each
-/// with the paper's sector planner.
+/// with the paper's sector planner; each follower briefed to take the lead if the leader is lost.
 pub fn proposed_pilots(scenario: &Scenario) -> Result<Vec<Box<dyn Pilot>>, BehaviorError> {
     let planner = SectorPlanner::new(scenario.behavior.planner)?;
     proposed_pilots_with(scenario, || planner.clone())
@@ -56,18 +56,32 @@ pub fn proposed_pilots_with<P: LocalPlanner + 'static>(
                 scenario.behavior,
                 planner(),
             )?)),
-            Some(slot) => pilots.push(Box::new(
-                FollowerPilot::with_planner(
-                    FollowerSetup {
+            Some(slot) => {
+                // Briefed like the leader, so that it can take the lead if the leader is lost.
+                let successor = LeaderPilot::with_planner(
+                    LeaderSetup {
                         id: spec.id,
-                        leader: 0,
-                        slot,
+                        goal: scenario.goal,
+                        original: scenario.formation.clone(),
+                        narrow: scenario.narrow.clone(),
                     },
                     scenario.behavior,
                     planner(),
-                )?
-                .with_mission_goal(scenario.goal),
-            )),
+                )?;
+                pilots.push(Box::new(
+                    FollowerPilot::with_planner(
+                        FollowerSetup {
+                            id: spec.id,
+                            leader: scenario.leader().id,
+                            slot,
+                        },
+                        scenario.behavior,
+                        planner(),
+                    )?
+                    .with_mission_goal(scenario.goal)
+                    .with_successor(successor),
+                ))
+            }
         }
     }
     Ok(pilots)

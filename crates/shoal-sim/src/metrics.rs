@@ -48,6 +48,31 @@ pub struct VehicleMetrics {
     pub max_decision_us: Option<f64>,
     /// Time spent in each behaviour, s.
     pub behavior_time_s: BTreeMap<String, f64>,
+    /// When it was lost (a scheduled fault), s; left out when it was not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lost_at_s: Option<f64>,
+}
+
+/// A scheduled fault, as written to JSON.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultRecord {
+    /// `vehicle_lost`, `rudder_stuck`, `thrust_lost`, `sonar_blackout` or `comms_blackout`.
+    pub kind: String,
+    /// The vehicle it struck (null: every vehicle).
+    pub vehicle: Option<usize>,
+    /// When it struck, s.
+    pub from_s: f64,
+    /// When it ended, s (null: it lasted).
+    pub to_s: Option<f64>,
+}
+
+/// A change of the vehicle leading the group, as written to JSON.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeaderRecord {
+    /// From when, s.
+    pub t: f64,
+    /// Which vehicle leads from then.
+    pub vehicle: usize,
 }
 
 /// The figures of one run.
@@ -60,7 +85,7 @@ pub struct Metrics {
     /// The seed.
     pub seed: u64,
     /// How the run ended (`reached`, `collision`, `timeout`, `no_admissible_heading`, `stuck`,
-    /// `passage_too_narrow`, `no_progress`, `follower_lost`).
+    /// `passage_too_narrow`, `no_progress`, `follower_lost`, `numerical_failure`, `all_lost`).
     pub outcome: String,
     /// The outcome in words (who, with what, when).
     pub outcome_detail: String,
@@ -98,6 +123,13 @@ pub struct Metrics {
     pub recovery_episodes_s: Vec<f64>,
     /// Formation changes the leader commanded.
     pub formation_switches: Vec<SwitchRecord>,
+    /// The scheduled faults (left out when there were none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultRecord>,
+    /// Every change of the vehicle leading the group after the first (a follower took over
+    /// from a lost leader; left out when there was none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub leader_changes: Vec<LeaderRecord>,
     /// Per-vehicle figures.
     pub vehicles: Vec<VehicleMetrics>,
     /// What produced these figures, so that the run can be made again.
@@ -151,9 +183,27 @@ impl Metrics {
             time_s: scenario.duration_s,
         });
         let sim_time_s = outcome.time_s();
+        let lost: Vec<String> = scenario
+            .vehicles
+            .iter()
+            .zip(&recording.tracks)
+            .filter_map(|(spec, t)| {
+                t.lost_at_s
+                    .map(|at| format!("vehicle {} lost at t = {at:.1} s", spec.id))
+            })
+            .collect();
         let detail = match outcome {
-            Outcome::Reached { time_s } => {
+            Outcome::Reached { time_s } if lost.is_empty() => {
                 format!("every vehicle reached its goal by t = {time_s:.1} s")
+            }
+            Outcome::Reached { time_s } => {
+                format!(
+                    "every vehicle not lost reached its goal by t = {time_s:.1} s ({})",
+                    lost.join(", ")
+                )
+            }
+            Outcome::AllLost { time_s } => {
+                format!("every vehicle was lost by t = {time_s:.1} s")
             }
             Outcome::Collision {
                 time_s,
@@ -239,6 +289,7 @@ impl Metrics {
                     .filter(|(_, s)| *s > 0.0)
                     .map(|(b, s)| (b.name().to_string(), s))
                     .collect(),
+                lost_at_s: t.lost_at_s,
             })
             .collect();
         Self {
@@ -287,6 +338,21 @@ impl Metrics {
                     from: kind_name(s.from),
                     to: kind_name(s.to),
                 })
+                .collect(),
+            faults: scenario
+                .faults
+                .iter()
+                .map(|f| FaultRecord {
+                    kind: f.name().to_string(),
+                    vehicle: f.vehicle(),
+                    from_s: f.start_s(),
+                    to_s: f.end_s(),
+                })
+                .collect(),
+            leader_changes: recording
+                .leaders
+                .iter()
+                .map(|&(t, vehicle)| LeaderRecord { t, vehicle })
                 .collect(),
             vehicles,
             provenance: Provenance::new(scenario, serde_json::Value::Null),

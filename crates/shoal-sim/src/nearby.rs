@@ -23,8 +23,14 @@ pub(crate) struct HullGrid {
 }
 
 impl HullGrid {
-    /// Files `hulls` for queries within `reach` (m) of a point.
-    pub(crate) fn rebuild(&mut self, hulls: &[VehicleHull], reach: f64) {
+    /// Files `hulls` for queries within `reach` (m) of a point, leaving out those `absent` says
+    /// are not in the water.
+    pub(crate) fn rebuild(
+        &mut self,
+        hulls: &[VehicleHull],
+        reach: f64,
+        absent: impl Fn(usize) -> bool,
+    ) {
         let largest = hulls
             .iter()
             .map(|h| h.bounding_circle().1)
@@ -32,7 +38,7 @@ impl HullGrid {
         // A margin over the sonar's own test, which allows 1e-9 of relative rounding.
         self.cell = ((reach + largest) * (1.0 + 1e-6)).max(1e-3);
         self.entries.clear();
-        for (i, hull) in hulls.iter().enumerate() {
+        for (i, hull) in hulls.iter().enumerate().filter(|(i, _)| !absent(*i)) {
             let key = self.key(hull.bounding_circle().0);
             self.entries.push((key, i));
         }
@@ -169,7 +175,7 @@ mod tests {
                 .map(|p| VehicleHull::facing(p.position, DVec2::from_angle(p.heading), 1.6, 0.095))
                 .collect();
             let mut grid = HullGrid::default();
-            grid.rebuild(&hulls, sonar.max_range());
+            grid.rebuild(&hulls, sonar.max_range(), |_| false);
             let mut near = Vec::new();
             for (i, pose) in poses.iter().enumerate() {
                 grid.near_into(&hulls, pose.position, i, &mut near);

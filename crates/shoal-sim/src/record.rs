@@ -5,10 +5,11 @@
 //! a thinned copy, so its memory does not grow with the run's duration.
 
 use shoal_behavior::BehaviorKind;
-use shoal_behavior::formation::{FormationKind, RecoveryTracker, deviation};
+use shoal_behavior::formation::{FormationKind, RecoveryTracker, deviation_among};
 use shoal_geom::{DVec2, angle_diff};
 
 use crate::scenario::Scenario;
+use crate::scenario::faults::Fault;
 use crate::sim::{Observer, Outcome, Tick, VehicleSample};
 
 /// One recorded frame.
@@ -57,6 +58,9 @@ pub struct VehicleTrack {
     pub decisions: u64,
     /// Time spent in each behaviour, s, indexed like [`BEHAVIORS`].
     pub behavior_time_s: [f64; 7],
+    /// When it was lost (a scheduled fault), s; its figures stop there, but for the way it
+    /// drifted.
+    pub lost_at_s: Option<f64>,
 }
 
 /// The behaviours in the order of [`VehicleTrack::behavior_time_s`].
@@ -96,6 +100,9 @@ pub struct Recording {
     /// Time during which delta was at or above the scenario's recovery threshold, s (counted
     /// from each recorded frame to the next).
     pub time_delta_at_threshold_s: f64,
+    /// Who led the group from when, after the scenario's leader: `(time_s, vehicle)` at each
+    /// change ([`Tick::leader`]).
+    pub leaders: Vec<(f64, usize)>,
     /// How the run ended.
     pub outcome: Option<Outcome>,
 }
@@ -145,6 +152,8 @@ pub struct Recorder<'s> {
     last_recorded_s: Option<f64>,
     /// Where every frame goes as well, for a streaming recorder.
     sink: Option<&'s mut dyn FrameSink>,
+    /// The vehicle leading at the latest tick.
+    leader: usize,
 }
 
 impl std::fmt::Debug for Recorder<'_> {
@@ -182,8 +191,10 @@ impl<'s> Recorder<'s> {
                 final_delta_m: None,
                 peak_delta_m: None,
                 time_delta_at_threshold_s: 0.0,
+                leaders: Vec::new(),
                 outcome: None,
             },
+            leader: scenario.leader().id,
             last: Vec::new(),
             last_time_s: 0.0,
             recovery,
@@ -286,19 +297,36 @@ impl Observer for Recorder<'_> {
         let dt = tick.time_s - self.last_time_s;
         for (k, v) in tick.vehicles.iter().enumerate() {
             let track = &mut r.tracks[k];
-            track.min_clearance_m = track.min_clearance_m.min(v.clearance_m);
+            if v.lost && track.lost_at_s.is_none() {
+                // The fault's own time (the tick that shows it comes a step later).
+                track.lost_at_s = Some(
+                    self.scenario
+                        .faults
+                        .iter()
+                        .filter(|f| {
+                            matches!(f, Fault::VehicleLost { .. }) && f.vehicle() == Some(v.id)
+                        })
+                        .map(|f| f.start_s())
+                        .fold(tick.time_s, f64::min),
+                );
+            }
+            if !v.lost {
+                track.min_clearance_m = track.min_clearance_m.min(v.clearance_m);
+            }
             if let Some(prev) = self.last.get(k) {
                 track.path_length_m += prev.pose.position.distance(v.pose.position);
                 let turn = angle_diff(v.pose.heading, prev.pose.heading).abs();
                 track.heading_change_rad += turn;
-                if prev.behavior.is_avoiding() {
+                if prev.behavior.is_avoiding() && !prev.lost {
                     track.heading_change_avoiding_rad += turn;
                 }
-                let index = BEHAVIORS
-                    .iter()
-                    .position(|b| *b == prev.behavior)
-                    .unwrap_or(6);
-                track.behavior_time_s[index] += dt;
+                if !prev.lost {
+                    let index = BEHAVIORS
+                        .iter()
+                        .position(|b| *b == prev.behavior)
+                        .unwrap_or(6);
+                    track.behavior_time_s[index] += dt;
+                }
             }
             if tick.decided {
                 track.decide_ns_total += v.decide_ns;
@@ -310,15 +338,27 @@ impl Observer for Recorder<'_> {
             }
         }
         self.positions.clear();
-        self.positions
-            .extend(tick.vehicles.iter().map(|v| v.pose.position));
+        self.positions.extend(
+            tick.vehicles
+                .iter()
+                .filter(|v| !v.lost)
+                .map(|v| v.pose.position),
+        );
         if let Some((near, far)) = spacing_extremes(&mut self.positions, &mut self.scratch) {
             r.min_inter_vehicle_m = Some(r.min_inter_vehicle_m.map_or(near, |m| m.min(near)));
             r.max_inter_vehicle_m = Some(r.max_inter_vehicle_m.map_or(far, |m| m.max(far)));
         }
-        let formation = tick.vehicles.first().and_then(|l| l.formation);
-        if let (Some(prev), Some(now)) = (self.last.first().and_then(|l| l.formation), formation)
-            && prev != now
+        if tick.leader != self.leader {
+            r.leaders.push((tick.time_s, tick.leader));
+        }
+        let same_leader = tick.leader == self.leader;
+        self.leader = tick.leader;
+        let formation = tick.vehicles.get(tick.leader).and_then(|l| l.formation);
+        if let (Some(prev), Some(now)) = (
+            self.last.get(tick.leader).and_then(|l| l.formation),
+            formation,
+        ) && prev != now
+            && same_leader
         {
             r.switches.push(FormationSwitch {
                 time_s: tick.time_s,
@@ -327,8 +367,13 @@ impl Observer for Recorder<'_> {
             });
         }
         if tick.on_record_rate {
-            let delta =
-                formation_deviation(&mut self.positions, self.scenario, tick.vehicles, formation);
+            let delta = formation_deviation(
+                &mut self.positions,
+                self.scenario,
+                tick.vehicles,
+                tick.leader,
+                formation,
+            );
             if let Some(d) = delta {
                 if let Some((t0, d0)) = self.last_delta
                     && d0 >= self.scenario.recovery_threshold
@@ -380,9 +425,14 @@ impl Observer for Recorder<'_> {
             _ => !kept,
         };
         if wanted && !self.last.is_empty() {
-            let formation = self.last.first().and_then(|l| l.formation);
-            let delta =
-                formation_deviation(&mut self.positions, self.scenario, &self.last, formation);
+            let formation = self.last.get(self.leader).and_then(|l| l.formation);
+            let delta = formation_deviation(
+                &mut self.positions,
+                self.scenario,
+                &self.last,
+                self.leader,
+                formation,
+            );
             let frame = Frame {
                 time_s: self.last_time_s,
                 vehicles: self.last.clone(),
@@ -471,19 +521,25 @@ pub(crate) fn spacing_extremes_by_pairs(points: &[DVec2]) -> Option<(f64, f64)> 
 }
 
 /// The formation deviation δ of `vehicles` against the shape of `formation` (the scenario's
-/// shape of that kind), through the `positions` buffer; `None` for a lone vehicle.
+/// shape of that kind), through the `positions` buffer, over the pairs of vehicles not lost;
+/// `None` for a lone vehicle, and once another than the scenario's leader leads (`leader`): the
+/// shape's distances are those of the original group.
 fn formation_deviation(
     positions: &mut Vec<DVec2>,
     scenario: &Scenario,
     vehicles: &[VehicleSample],
+    leader: usize,
     formation: Option<FormationKind>,
 ) -> Option<f64> {
-    if vehicles.len() < 2 {
+    if vehicles.len() < 2 || leader != scenario.leader().id {
         return None;
     }
     positions.clear();
     positions.extend(vehicles.iter().map(|v| v.pose.position));
-    deviation(positions, scenario.formation_of(formation)).ok()
+    deviation_among(positions, scenario.formation_of(formation), |i| {
+        !vehicles[i].lost
+    })
+    .ok()
 }
 
 #[cfg(test)]

@@ -18,6 +18,7 @@ use shoal_vehicle::{
 
 use crate::comms::Comms;
 use crate::nearby::{HullGrid, pairs_within};
+use crate::scenario::faults::{Fault, Loss};
 use crate::scenario::{Role, Scenario, VehicleModel};
 
 /// Why a simulation could not be set up.
@@ -106,6 +107,11 @@ pub enum Outcome {
         /// Its value.
         value: f64,
     },
+    /// Every vehicle was lost (scheduled faults): nobody is left to reach the goal.
+    AllLost {
+        /// When the last one was lost, s.
+        time_s: f64,
+    },
     /// The scenario's duration passed first.
     Timeout {
         /// The duration, s.
@@ -123,6 +129,7 @@ impl Outcome {
             Self::Stuck { .. } => "stuck",
             Self::Failed { failure, .. } => failure.kind.name(),
             Self::NumericalFailure { .. } => "numerical_failure",
+            Self::AllLost { .. } => "all_lost",
             Self::Timeout { .. } => "timeout",
         }
     }
@@ -136,6 +143,7 @@ impl Outcome {
             | Self::Stuck { time_s, .. }
             | Self::Failed { time_s, .. }
             | Self::NumericalFailure { time_s, .. }
+            | Self::AllLost { time_s }
             | Self::Timeout { time_s } => time_s,
         }
     }
@@ -191,6 +199,9 @@ pub struct VehicleSample {
     /// Wall-clock time its latest decision took, ns (not deterministic; reported, never
     /// used in the loop).
     pub decide_ns: u64,
+    /// Whether it has been lost (a scheduled fault): it decides and drives no more, and no
+    /// longer counts toward the group's arrival.
+    pub lost: bool,
 }
 
 /// What an observer sees after each dynamics step (and once at t = 0).
@@ -206,6 +217,9 @@ pub struct Tick<'a> {
     pub decided: bool,
     /// Every vehicle, by id.
     pub vehicles: &'a [VehicleSample],
+    /// The vehicle leading the group: the lowest id heard broadcasting as leader in the latest
+    /// link period (the scenario's leader until then, and while nobody is).
+    pub leader: usize,
 }
 
 /// Receives every tick of a run: recorders, metrics, progress bars.
@@ -260,6 +274,14 @@ struct Agent {
     /// The obstacles near the vehicle for the ground-truth checks, in broad-phase order, and the
     /// centre they were gathered around (see [`NearCache`]).
     near: NearCache,
+    /// Whether, and how, it was lost (a scheduled fault).
+    lost: Option<Loss>,
+    /// The angle its rudder is stuck at, rad (a scheduled fault).
+    rudder_stuck: Option<f64>,
+    /// Its propeller has stopped (a scheduled fault).
+    thrust_lost: bool,
+    /// When it last broadcast as the group's leader, s.
+    led_at_s: f64,
 }
 
 /// One run of a scenario with the given pilots.
@@ -296,6 +318,17 @@ pub struct Simulation<'s> {
     /// Every vehicle's probe points at the previous observed tick: contact is checked along
     /// the way from there (see [`swept_contact`]).
     probes_before: Vec<[DVec2; 3]>,
+    /// The faults that strike for good (losses, actuators), by onset, and how many have struck.
+    onsets: Vec<Fault>,
+    struck: usize,
+    /// The sonar and link blackouts.
+    blackouts: Vec<Fault>,
+    /// Per vehicle, whether its link is down at the current decision.
+    link_down: Vec<bool>,
+    /// The vehicle leading the group (see [`Tick::leader`]).
+    leader: usize,
+    /// Scratch for a lost vehicle's undelivered messages.
+    discarded: Vec<Message>,
     step: u64,
     max_steps: u64,
     hull_length: f64,
@@ -363,11 +396,24 @@ impl<'s> Simulation<'s> {
                 decide_ns: 0,
                 trapped_since_s: None,
                 near: NearCache::default(),
+                lost: None,
+                rudder_stuck: None,
+                thrust_lost: false,
+                led_at_s: f64::NEG_INFINITY,
             });
         }
         let hull = scenario.model.hull();
         let dt = scenario.dt.seconds();
+        let (mut onsets, blackouts): (Vec<Fault>, Vec<Fault>) =
+            scenario.faults.iter().partition(|f| f.end_s().is_none());
+        onsets.sort_by(|a, b| a.start_s().total_cmp(&b.start_s()));
         Ok(Self {
+            onsets,
+            struck: 0,
+            blackouts,
+            link_down: vec![false; agents.len()],
+            leader: scenario.leader().id,
+            discarded: Vec::new(),
             sonar: Sonar::new(scenario.sonar)?,
             comms: Comms::new(scenario.comms, agents.len()),
             commands: Vec::with_capacity(agents.len()),
@@ -419,6 +465,7 @@ impl<'s> Simulation<'s> {
         }
         let s = self.scenario;
         let t = self.time_s();
+        self.strike(t);
         let sense = self.step.is_multiple_of(s.steps_per_ping as u64);
         let decide = self.step.is_multiple_of(s.steps_per_decision as u64);
         if sense {
@@ -439,18 +486,29 @@ impl<'s> Simulation<'s> {
         self.current_velocity = current;
         self.commands.clear();
         for (i, agent) in self.agents.iter_mut().enumerate() {
+            if agent.lost.is_some() {
+                self.commands.push(ActuatorCommand::new(0.0, 0.0));
+                continue;
+            }
             let vehicle = self.fleet.get(i);
             let state = vehicle.state();
             let heading = vehicle.heading_vector();
             let reading = DvlReading::perfect(state, heading, water_in_world);
             let drift = agent.current_estimator.update(heading, &reading, dt);
-            self.commands.push(agent.autopilot.update_course(
+            let mut command = agent.autopilot.update_course(
                 agent.decision.command.speed,
                 agent.decision.command.heading,
                 state,
                 &drift,
                 dt,
-            ));
+            );
+            if let Some(angle) = agent.rudder_stuck {
+                command.rudder = angle;
+            }
+            if agent.thrust_lost {
+                command.throttle = 0.0;
+            }
+            self.commands.push(command);
         }
         self.fleet.step_all(&self.commands, current, dt);
         self.step += 1;
@@ -466,6 +524,35 @@ impl<'s> Simulation<'s> {
         self.outcome
     }
 
+    /// Applies the losses and actuator faults due by `t`.
+    fn strike(&mut self, t: f64) {
+        while let Some(fault) = self.onsets.get(self.struck).filter(|f| f.start_s() <= t) {
+            let agent = self.agents.get_mut(fault.vehicle().unwrap_or(usize::MAX));
+            match (*fault, agent) {
+                (Fault::VehicleLost { how, .. }, Some(agent)) => {
+                    agent.lost.get_or_insert(how);
+                    agent.trapped_since_s = None;
+                }
+                (Fault::RudderStuck { angle, .. }, Some(agent)) => agent.rudder_stuck = Some(angle),
+                (Fault::ThrustLost { .. }, Some(agent)) => agent.thrust_lost = true,
+                _ => {}
+            }
+            self.struck += 1;
+        }
+    }
+
+    /// Whether a blackout of the kind `sonar` (else the link) strikes `vehicle` at `t`.
+    fn blacked_out(&self, sonar: bool, vehicle: usize, t: f64) -> bool {
+        self.blackouts
+            .iter()
+            .any(|f| matches!(f, Fault::SonarBlackout { .. }) == sonar && f.strikes(vehicle, t))
+    }
+
+    /// Whether vehicle `i` has left the water (lost, and gone): nothing senses or touches it.
+    fn gone(&self, i: usize) -> bool {
+        self.agents[i].lost == Some(Loss::Disappears)
+    }
+
     fn sense(&mut self, t: f64) {
         self.hulls.clear();
         self.hulls.extend((0..self.agents.len()).map(|i| {
@@ -477,8 +564,16 @@ impl<'s> Simulation<'s> {
                 self.hull_radius,
             )
         }));
-        self.hull_grid.rebuild(&self.hulls, self.sonar.max_range());
+        let agents = &self.agents;
+        self.hull_grid
+            .rebuild(&self.hulls, self.sonar.max_range(), |i| {
+                agents[i].lost == Some(Loss::Disappears)
+            });
         for i in 0..self.agents.len() {
+            if self.agents[i].lost.is_some() {
+                continue;
+            }
+            let blind = self.blacked_out(true, i, t);
             let pose = self.fleet.get(i).pose();
             // Only the hulls the ping can reach: the same scan as past every other one.
             self.hull_grid
@@ -491,6 +586,11 @@ impl<'s> Simulation<'s> {
                 &mut self.sonar_rng,
                 &mut agent.scan,
             );
+            if blind {
+                // Nothing comes back; what the vehicle remembers stays as it was.
+                agent.scan.blank();
+                continue;
+            }
             let known = agent.pilot.known_vehicles();
             agent.memory.update_excluding(
                 t,
@@ -506,7 +606,15 @@ impl<'s> Simulation<'s> {
         self.positions_buf
             .extend((0..self.agents.len()).map(|i| self.fleet.get(i).pose().position));
         for id in 0..self.agents.len() {
+            self.link_down[id] = self.agents[id].lost.is_some() || self.blacked_out(false, id, t);
+        }
+        for id in 0..self.agents.len() {
             let agent = &mut self.agents[id];
+            if agent.lost.is_some() {
+                // Its messages still arrive, and are dropped unread.
+                self.comms.deliver(t, id, &mut self.discarded);
+                continue;
+            }
             self.comms.deliver(t, id, &mut agent.inbox);
             let state = *self.fleet.get(id).state();
             let observation = Observation {
@@ -522,10 +630,20 @@ impl<'s> Simulation<'s> {
             let started = std::time::Instant::now();
             agent.decision = agent.pilot.decide(&observation, &mut agent.outbox);
             agent.decide_ns = started.elapsed().as_nanos() as u64;
+            if matches!(
+                agent.outbox.last(),
+                Some(Message {
+                    body: shoal_behavior::MessageBody::Leader(_),
+                    ..
+                })
+            ) {
+                agent.led_at_s = t;
+            }
             self.comms.send(
                 t,
                 &mut agent.outbox,
                 &self.positions_buf,
+                &self.link_down,
                 &mut self.comms_rng,
             );
             let blocked = matches!(
@@ -537,6 +655,18 @@ impl<'s> Simulation<'s> {
             } else {
                 None
             };
+        }
+        // A broadcast every link period at most: one missed decision is no change of leader.
+        let lately = t
+            - self.scenario.comms.period_s
+            - self.scenario.dt.seconds() * 0.5
+            - self.scenario.steps_per_decision as f64 * self.scenario.dt.seconds();
+        if let Some(leader) = self
+            .agents
+            .iter()
+            .position(|a| a.lost.is_none() && a.led_at_s >= lately)
+        {
+            self.leader = leader;
         }
     }
 
@@ -602,6 +732,7 @@ impl<'s> Simulation<'s> {
                 setpoint: agent.decision.command,
                 clearance_m: clearance.min(range),
                 decide_ns: agent.decide_ns,
+                lost: agent.lost.is_some(),
             });
         }
         observer.on_tick(&Tick {
@@ -610,6 +741,7 @@ impl<'s> Simulation<'s> {
             on_record_rate,
             decided,
             vehicles: &self.samples,
+            leader: self.leader,
         });
     }
 
@@ -644,7 +776,12 @@ impl<'s> Simulation<'s> {
         }
         let close = &self.close_pairs;
         for (i, (hull, nearest)) in self.hulls.iter().zip(&self.nearest).enumerate() {
-            for &(id, d) in nearest.iter().flatten() {
+            if self.gone(i) {
+                continue;
+            }
+            // A lost vehicle that drifts onto a wall is a wreck, not the group's collision.
+            let adrift = self.agents[i].lost.is_some();
+            for &(id, d) in nearest.iter().flatten().filter(|_| !adrift) {
                 if d <= self.hull_radius {
                     return Some(Outcome::Collision {
                         time_s: t,
@@ -657,6 +794,9 @@ impl<'s> Simulation<'s> {
             // pair in turn would test).
             let from = close.partition_point(|&(a, _)| a < i);
             for &(_, j) in close[from..].iter().take_while(|&&(a, _)| a == i) {
+                if self.gone(j) {
+                    continue;
+                }
                 let h2 = &self.hulls[j];
                 if segment_distance(hull.stern, hull.bow, h2.stern, h2.bow)
                     <= 2.0 * self.hull_radius
@@ -670,6 +810,9 @@ impl<'s> Simulation<'s> {
             }
         }
         for (i, agent) in self.agents.iter().enumerate() {
+            if agent.lost.is_some() {
+                continue;
+            }
             if let PilotStatus::Failed(failure) = agent.decision.status {
                 return Some(Outcome::Failed {
                     time_s: t,
@@ -696,11 +839,11 @@ impl<'s> Simulation<'s> {
                 });
             }
         }
-        if self
-            .agents
-            .iter()
-            .all(|a| a.decision.status == PilotStatus::Arrived)
-        {
+        let mut remaining = self.agents.iter().filter(|a| a.lost.is_none()).peekable();
+        if remaining.peek().is_none() {
+            return Some(Outcome::AllLost { time_s: t });
+        }
+        if remaining.all(|a| a.decision.status == PilotStatus::Arrived) {
             return Some(Outcome::Reached { time_s: t });
         }
         if self.step >= self.max_steps {
@@ -895,6 +1038,7 @@ mod tests {
             },
             clearance_m: 10.0,
             decide_ns: 0,
+            lost: false,
         };
         assert_eq!(diverged(&sample(1.5, 100.0)), None);
         assert_eq!(diverged(&sample(f64::NAN, 100.0)).map(|d| d.0), Some("u"));

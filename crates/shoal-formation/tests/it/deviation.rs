@@ -3,7 +3,7 @@
 use std::f64::consts::PI;
 
 use proptest::prelude::*;
-use shoal_formation::{Formation, deviation};
+use shoal_formation::{Formation, deviation, deviation_among};
 use shoal_geom::{DVec2, Pose};
 
 use crate::{assert_close, formations};
@@ -47,6 +47,27 @@ fn deviation_uses_all_pairs_of_five_vehicles() {
         .map(|k| ((positions[0] - positions[k]).length() - f.slots()[k - 1].distance).abs())
         .sum();
     assert_close(deviation(&positions, &f).unwrap(), changed / 10.0, 1e-12);
+}
+
+#[test]
+fn deviation_among_the_vehicles_left_ignores_the_lost_ones() {
+    let f = Formation::paper_triangle();
+    let leader = Pose::new(DVec2::new(50.0, 0.0), 0.0);
+    let mut positions = in_formation(&f, &leader);
+    // The leader drifts 40 m off: only the pair of followers is left, and it is as it should be.
+    positions[0].x -= 40.0;
+    assert!(deviation(&positions, &f).unwrap() > 10.0);
+    assert_close(
+        deviation_among(&positions, &f, |i| i != 0).unwrap(),
+        0.0,
+        1e-12,
+    );
+    // Every vehicle present: the same figure as deviation, to the bit; one vehicle left: 0.
+    assert_eq!(
+        deviation_among(&positions, &f, |_| true).unwrap(),
+        deviation(&positions, &f).unwrap()
+    );
+    assert_eq!(deviation_among(&positions, &f, |i| i == 2).unwrap(), 0.0);
 }
 
 fn leader_forward(leader: &Pose) -> DVec2 {

@@ -164,6 +164,26 @@ fn noise_free_scan_of_a_circle_is_analytic() {
 }
 
 #[test]
+fn a_blank_scan_is_the_scan_of_empty_water_from_the_same_pose() {
+    let world = World::new(vec![Obstacle::circle(DVec2::new(30.0, 0.0), 5.0).unwrap()]);
+    let s = sonar(60.0, SonarNoise::default());
+    let pose = Pose::new(DVec2::new(1.0, 2.0), 0.1);
+    let mut scan = s.scan(&world, &[], &pose, &mut rng(0));
+    assert!(scan.sees_anything());
+    scan.blank();
+    let empty = s.scan(&World::default(), &[], &pose, &mut rng(0));
+    assert_eq!(scan.beam_ranges, empty.beam_ranges);
+    assert_eq!(scan.beam_hit, empty.beam_hit);
+    assert_eq!(scan.sector_ranges, empty.sector_ranges);
+    assert!(!scan.sees_anything());
+    assert_eq!(scan.beam_dirs_in_world(), empty.beam_dirs_in_world());
+    assert!(scan.blind && !empty.blind);
+    // The next ping sees again.
+    s.scan_into(&world, &[], &pose, &mut rng(0), &mut scan);
+    assert!(!scan.blind && scan.sees_anything());
+}
+
+#[test]
 fn other_vehicles_are_seen() {
     let s = sonar(60.0, SonarNoise::default());
     let other = VehicleHull::at(&Pose::new(DVec2::new(20.0, 0.0), 1.57), 1.6, 0.1);

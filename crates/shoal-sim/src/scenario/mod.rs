@@ -2,6 +2,7 @@
 //! every field is known to be usable (two stages, like ripgrep's flags). Every error names the
 //! file, the line and column where RON gives one, the field, the value and the reason.
 
+pub mod faults;
 pub mod generate;
 pub mod overrides;
 pub mod raw;
@@ -345,6 +346,8 @@ pub struct Scenario {
     pub current: Current,
     /// A vehicle trapped (or stuck) this long ends the run, s.
     pub trapped_after_s: f64,
+    /// What goes wrong during the run, in the file's order.
+    pub faults: Vec<faults::Fault>,
     /// The file as written, with the overrides applied: for tools that need a field the domain
     /// type does not carry, and for the scenario's hash.
     pub raw: RawScenario,
@@ -1114,6 +1117,7 @@ impl Scenario {
             }
         }
         .map_err(|e| c.invalid("current", current_value(&raw.current), e.to_string()))?;
+        let faults = faults::validate(&c, &raw.faults, vehicles.len())?;
 
         Ok(Self {
             name: raw.name.clone(),
@@ -1137,6 +1141,7 @@ impl Scenario {
             comms,
             current,
             trapped_after_s: raw.trapped_after_s,
+            faults,
             raw,
             origin: origin.to_string(),
             overrides: Vec::new(),

@@ -123,12 +123,18 @@ pub fn apply_all(raw: RawScenario, overrides: &[Override]) -> Result<RawScenario
     overrides.iter().try_fold(raw, |raw, o| apply(&raw, o))
 }
 
-/// Fields the canonical text leaves out while they are `None` (so that adding them kept the
-/// hashes of the scenarios without them), as `(path of the section, field)`.
-const OMITTED_WHEN_NONE: &[(&str, &str)] = &[("world", "generator")];
+/// Fields the canonical text leaves out while they hold their default (so that adding them kept
+/// the hashes of the scenarios without them), as `(path of the section, field, the default)`;
+/// the top level's path is empty.
+const OMITTED_WHEN_DEFAULT: &[(&str, &str, &str)] =
+    &[("world", "generator", "None"), ("", "faults", "[]")];
 
-fn is_omitted_when_none(section: &str, field: &str) -> bool {
-    OMITTED_WHEN_NONE.contains(&(section, field))
+/// The default of a field the canonical text leaves out while it holds it.
+fn omitted_default(section: &str, field: &str) -> Option<&'static str> {
+    OMITTED_WHEN_DEFAULT
+        .iter()
+        .find(|(s, f, _)| *s == section && *f == field)
+        .map(|(_, _, default)| *default)
 }
 
 /// One step of a path.
@@ -275,19 +281,25 @@ fn splice(
             (Node::Struct { fields, span, .. }, Step::Field(f)) => {
                 match fields.iter().find(|(name, _)| name == f) {
                     Some((_, child)) => child,
-                    None if is_omitted_when_none(&at, f) => {
+                    None if let Some(default) = omitted_default(&at, f) => {
                         let whole = format!("{}{}{f}", at, if at.is_empty() { "" } else { "." });
                         if k + 1 < path.len() {
                             return Err(format!(
-                                "`{whole}` is None: give it whole first (e.g. --set {whole}=Some(..))"
+                                "`{whole}` is {default}: give it whole first (e.g. --set \
+                                 {whole}={})",
+                                if default == "None" {
+                                    "Some(..)"
+                                } else {
+                                    "[..]"
+                                }
                             ));
                         }
-                        // The field is left out of the canonical text while None: add it.
+                        // The field is left out of the canonical text at its default: add it.
                         let close = span.1 - 1;
                         let comma = if fields.is_empty() { "" } else { "," };
                         return Ok((
                             format!("{}{comma}{f}:{value}{}", &text[..close], &text[close..]),
-                            Some("None".to_string()),
+                            Some(default.to_string()),
                         ));
                     }
                     None => {

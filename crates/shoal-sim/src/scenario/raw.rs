@@ -87,6 +87,83 @@ pub struct RawScenario {
     #[serde(default)]
     #[schemars(with = "std::collections::BTreeMap<String, serde_json::Value>")]
     pub baselines: std::collections::BTreeMap<String, ron::Value>,
+    /// What goes wrong during the run, and when (none by default): vehicles lost, actuators
+    /// failing, sonar or link blackouts. Left out of the canonical text when empty, so
+    /// scenarios without faults keep their hash.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<RawFault>,
+}
+
+/// One scheduled fault. A vehicle is named by its id, as `trajectory.csv` names it: 0 is the
+/// leader, the followers are 1, 2, ... in the order `vehicles` lists them.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub enum RawFault {
+    /// The vehicle is lost at `at_s`: it decides, sends and drives no more. The others learn it
+    /// only from its silence.
+    VehicleLost {
+        /// Which vehicle, by id.
+        #[serde(deserialize_with = "whole")]
+        vehicle: usize,
+        /// When, s.
+        at_s: f64,
+        /// What becomes of it.
+        #[serde(default)]
+        how: RawLoss,
+    },
+    /// From `at_s` on, the rudder stays at `angle_deg` whatever the autopilot commands (the
+    /// model still limits it to its own maximum, 15 degrees for the REMUS 100).
+    RudderStuck {
+        /// Which vehicle, by id.
+        #[serde(deserialize_with = "whole")]
+        vehicle: usize,
+        /// When, s.
+        at_s: f64,
+        /// The angle it sticks at, degrees; positive turns the bow to port.
+        angle_deg: f64,
+    },
+    /// From `at_s` on, the propeller stops: the vehicle coasts to rest and drifts.
+    ThrustLost {
+        /// Which vehicle, by id.
+        #[serde(deserialize_with = "whole")]
+        vehicle: usize,
+        /// When, s.
+        at_s: f64,
+    },
+    /// From `from_s` to `to_s` the sonar of `vehicle` (of every vehicle when `None`) returns
+    /// nothing: the pilot plans on the hulls it remembers from before, which are kept as they
+    /// were (a blind ping cannot show them gone) and nothing new is learnt.
+    SonarBlackout {
+        /// Which vehicle, by id; `None`: all.
+        #[serde(default)]
+        vehicle: Option<usize>,
+        /// Start, s.
+        from_s: f64,
+        /// End, s.
+        to_s: f64,
+    },
+    /// From `from_s` to `to_s` nothing `vehicle` sends or is sent arrives (every vehicle's link
+    /// when `None`).
+    CommsBlackout {
+        /// Which vehicle, by id; `None`: all.
+        #[serde(default)]
+        vehicle: Option<usize>,
+        /// Start, s.
+        from_s: f64,
+        /// End, s.
+        to_s: f64,
+    },
+}
+
+/// What becomes of a lost vehicle.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
+pub enum RawLoss {
+    /// It stops where it is (propeller and rudder at rest) and stays in the water: the others'
+    /// sonars still see it and it can still be run into.
+    #[default]
+    Stops,
+    /// It leaves the water at once (surfaced, recovered): nobody senses or touches it again.
+    Disappears,
 }
 
 /// `raw` with every number of its untyped values (`baselines`) in one form per value: a float
@@ -457,7 +534,9 @@ pub struct RawBehavior {
     pub column_wait_s: f64,
     /// The leader's speed while the column forms, m/s.
     pub column_speed: f64,
-    /// A follower that has heard nothing from its leader for this long goes on alone toward the mission's goal, s.
+    /// A vehicle not heard from for this long is presumed lost, s: a follower whose leader falls
+    /// silent goes on alone toward the mission's goal, or takes the lead if it has the lowest id
+    /// of the followers it still hears.
     pub lost_link_s: f64,
 }
 

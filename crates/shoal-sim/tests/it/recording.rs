@@ -110,6 +110,7 @@ proptest! {
                     on_record_rate: true,
                     decided: true,
                     vehicles: &frame.vehicles,
+                    leader: 0,
                 });
             }
             recorder.on_finish(outcome);
