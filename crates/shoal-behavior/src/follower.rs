@@ -146,7 +146,7 @@ impl<P: LocalPlanner> FollowerPilot<P> {
     /// Whether a leader's broadcast from `from`, sent at `sent_at_s`, is the one to follow: its
     /// own leader's; a lower id's (the group's leader is the lowest id that leads: an original
     /// leader heard again after a blackout); or any other's once its own has been silent for
-    /// `lost_link_s` (a follower that took the lead).
+    /// `lost_link_s` (a follower that took the lead). A stranger is not followed before that.
     /// While it leads itself, only a lower id's broadcast is.
     fn follows(&self, from: VehicleId, sent_at_s: f64) -> bool {
         if from == self.setup.id {
@@ -155,11 +155,13 @@ impl<P: LocalPlanner> FollowerPilot<P> {
         if self.leading {
             return from < self.setup.id;
         }
+        // Silent since its last broadcast, or, never heard, since this follower's first decision.
+        let silent_since = match &self.leader {
+            Some((t, _)) => Some(*t),
+            None => self.first_decision_s,
+        };
         from <= self.setup.leader
-            || self
-                .leader
-                .as_ref()
-                .is_none_or(|(t, _)| sent_at_s - t > self.params.lost_link_s)
+            || silent_since.is_some_and(|t| sent_at_s - t > self.params.lost_link_s)
     }
 
     /// Whether this follower leads the group at `now`, taking the lead or giving it back: it

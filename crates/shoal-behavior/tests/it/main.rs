@@ -6,6 +6,7 @@
 //! with the tiny kinematic model in [`step`].
 
 mod config;
+mod faults;
 mod follower;
 mod leader;
 mod pilot_conformance;

@@ -464,15 +464,22 @@ fn docs_outputs_names_every_column_and_key() {
     )
     .unwrap();
     let out = scratch("outputs-doc");
+    // With a fault, so that the keys written only then are there too.
     let status = shoal()
         .args(["run"])
         .arg(scenario("formation-simple"))
+        .args(["--set", "faults=[VehicleLost(vehicle: 0, at_s: 100.0)]"])
         .arg("--out")
         .arg(&out)
         .output()
         .unwrap();
     assert!(status.status.success());
     let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    // The lost leader's rows say so.
+    assert!(
+        csv.lines()
+            .any(|l| l.starts_with("100.50,0,leader,") && l.contains(",lost,"))
+    );
     let mut missing = Vec::new();
     for column in csv.lines().next().unwrap().split(',') {
         if !doc.contains(&format!("| `{column}` |")) {

@@ -54,8 +54,8 @@ fn deviation_among_the_vehicles_left_ignores_the_lost_ones() {
     let f = Formation::paper_triangle();
     let leader = Pose::new(DVec2::new(50.0, 0.0), 0.0);
     let mut positions = in_formation(&f, &leader);
-    // The leader drifts 40 m off: only the pair of followers is left, and it is as it should be.
-    positions[0].x -= 40.0;
+    // The leader runs 40 m ahead: only the pair of followers is left, and it is as it should be.
+    positions[0].x += 40.0;
     assert!(deviation(&positions, &f).unwrap() > 10.0);
     assert_close(
         deviation_among(&positions, &f, |i| i != 0).unwrap(),

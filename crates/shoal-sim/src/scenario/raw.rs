@@ -131,8 +131,9 @@ pub enum RawFault {
         at_s: f64,
     },
     /// From `from_s` to `to_s` the sonar of `vehicle` (of every vehicle when `None`) returns
-    /// nothing: the pilot plans on the hulls it remembers from before, which are kept as they
-    /// were (a blind ping cannot show them gone) and nothing new is learnt.
+    /// nothing, and the pilot knows it is blind; the hulls it remembers are kept as they were (a
+    /// blind ping cannot show them gone) and nothing new is learnt. The proposed method halts
+    /// until it sees again.
     SonarBlackout {
         /// Which vehicle, by id; `None`: all.
         #[serde(default)]

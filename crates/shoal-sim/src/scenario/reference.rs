@@ -114,6 +114,11 @@ fn write_fields(out: &mut String, node: &Value) {
                 }
                 Some(Value::String(text)) if type_name(schema) == "text" => format!("`{text:?}`"),
                 Some(value) => format!("`{}`", ron_text(value)),
+                // A list left out of the canonical text while empty has no default in the
+                // schema; its default is the empty list.
+                None if schema.get("type").and_then(Value::as_str) == Some("array") => {
+                    "`[]`".to_string()
+                }
                 None => "`None`".to_string(),
             }
         };

@@ -178,6 +178,63 @@ fn other_inconsistencies_are_named() {
     }
 }
 
+/// A fault names a vehicle that exists, a time that is one, a window that ends after it starts
+/// and a rudder angle a rudder has.
+#[test]
+fn faults_that_cannot_happen_are_refused_with_the_field() {
+    let with = |fault: &str| {
+        GOOD.replace(
+            "goal: (100.0, 0.0),",
+            &format!(
+                "goal: (100.0, 0.0),\n    faults: [ThrustLost(vehicle: 0, at_s: 1.0), {fault}],"
+            ),
+        )
+    };
+    let cases = [
+        (
+            "VehicleLost(vehicle: 1, at_s: 5.0)",
+            "faults[1].vehicle",
+            "1",
+        ),
+        (
+            "VehicleLost(vehicle: 0, at_s: -5.0)",
+            "faults[1].at_s",
+            "-5",
+        ),
+        (
+            "RudderStuck(vehicle: 0, at_s: 5.0, angle_deg: 120.0)",
+            "faults[1].angle_deg",
+            "120",
+        ),
+        (
+            "SonarBlackout(from_s: 5.0, to_s: 5.0)",
+            "faults[1].to_s",
+            "5",
+        ),
+        (
+            "CommsBlackout(vehicle: Some(3), from_s: 5.0, to_s: 9.0)",
+            "faults[1].vehicle",
+            "3",
+        ),
+        (
+            "CommsBlackout(from_s: 1e400, to_s: 9.0)",
+            "faults[1].from_s",
+            "inf",
+        ),
+    ];
+    for (fault, expected, shown) in cases {
+        match Scenario::from_ron(&with(fault), "bad.ron") {
+            Err(ScenarioError::Invalid { field, value, .. }) => {
+                assert_eq!(field, expected, "{fault}");
+                assert_eq!(value, shown, "{fault}");
+            }
+            other => panic!("{fault}: {other:?}"),
+        }
+    }
+    let s = Scenario::from_ron(&with("SonarBlackout(from_s: 5.0, to_s: 9.0)"), "good.ron").unwrap();
+    assert_eq!(s.faults.len(), 2);
+}
+
 #[test]
 fn a_missing_file_is_an_io_error() {
     let e = Scenario::load(std::path::Path::new("/no/such/file.ron")).unwrap_err();

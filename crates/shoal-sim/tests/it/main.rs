@@ -1,10 +1,11 @@
 //! Integration tests of shoal-sim: the bundled scenarios' acceptance, scenario errors,
-//! determinism, the world generators, the bundled scenarios in a current, and the scenario
-//! fuzzing harness.
+//! determinism, the world generators, the bundled scenarios in a current, scheduled faults, and
+//! the scenario fuzzing harness.
 
 mod currents;
 mod determinism;
 mod errors;
+mod faults;
 mod format_doc;
 mod fuzz;
 mod fuzz_check;

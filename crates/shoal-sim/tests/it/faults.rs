@@ -1,0 +1,269 @@
+//! Scheduled faults: each strikes when and where the file says, and the proposed method's
+//! group goes on without what it lost.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use shoal_sim::shoal_behavior::{
+    BehaviorKind, Command, Decision, Message, Observation, Pilot, PilotStatus,
+};
+use shoal_sim::{Contact, Outcome, Scenario, Simulation};
+
+use crate::run_bundled_with;
+
+/// The frame nearest `t`, s.
+fn frame_at(recording: &shoal_sim::Recording, t: f64) -> &shoal_sim::Frame {
+    recording
+        .frames
+        .iter()
+        .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()))
+        .unwrap()
+}
+
+#[test]
+fn a_lost_follower_is_left_where_it_stopped_and_the_others_arrive() {
+    let (_, recording, metrics) = run_bundled_with(
+        "formation-simple",
+        &["faults=[VehicleLost(vehicle: 2, at_s: 100.0)]"],
+    );
+    assert_eq!(metrics.outcome, "reached", "{}", metrics.outcome_detail);
+    assert_eq!(recording.tracks[2].lost_at_s, Some(100.0));
+    assert_eq!(metrics.vehicles[2].lost_at_s, Some(100.0));
+    assert!(recording.tracks[2].arrived_at_s.is_none());
+    assert!(
+        recording.tracks[..2]
+            .iter()
+            .all(|t| t.arrived_at_s.is_some())
+    );
+    // Without thrust it coasts a few metres and stays there while the others go on.
+    let at_loss = frame_at(&recording, 100.0).vehicles[2].pose.position;
+    let last = recording.frames.last().unwrap();
+    assert!(last.vehicles[2].lost);
+    assert!(last.vehicles[2].pose.position.distance(at_loss) < 15.0);
+    assert!(last.vehicles[0].pose.position.distance(at_loss) > 150.0);
+    assert_eq!(metrics.faults.len(), 1);
+    assert_eq!(metrics.faults[0].kind, "vehicle_lost");
+    assert!(
+        metrics
+            .outcome_detail
+            .contains("vehicle 2 lost at t = 100.0 s"),
+        "{}",
+        metrics.outcome_detail
+    );
+}
+
+/// The leader is lost: after `lost_link_s` (60 s) of silence the lowest-id follower takes the
+/// lead, the others follow it, and every vehicle left arrives in its place.
+#[test]
+fn the_lowest_id_follower_takes_the_lead_from_a_lost_leader() {
+    for how in ["Stops", "Disappears"] {
+        let (scenario, recording, metrics) = run_bundled_with(
+            "five-simple",
+            &[&format!(
+                "faults=[VehicleLost(vehicle: 0, at_s: 100.0, how: {how})]"
+            )],
+        );
+        assert_eq!(
+            metrics.outcome, "reached",
+            "{how}: {}",
+            metrics.outcome_detail
+        );
+        let lost_link_s = scenario.behavior.lost_link_s;
+        let [(t, leader)] = recording.leaders[..] else {
+            panic!("{how}: leaders {:?}", recording.leaders)
+        };
+        assert_eq!(leader, 1, "{how}");
+        // Silence counts from the leader's last broadcast, in the second before the loss.
+        assert!(
+            (99.0 + lost_link_s..100.0 + lost_link_s + 3.0).contains(&t),
+            "{how}: took the lead at {t} s"
+        );
+        assert!(recording.tracks[0].arrived_at_s.is_none());
+        assert!(
+            recording.tracks[1..]
+                .iter()
+                .all(|t| t.arrived_at_s.is_some())
+        );
+        // The new leader went to the mission's goal.
+        let last = recording.frames.last().unwrap();
+        let new_leader = last.vehicles[1].pose.position;
+        assert!(
+            new_leader.distance(scenario.goal) < 2.0 * scenario.behavior.arrival_radius,
+            "{how}: {new_leader:?}"
+        );
+        // δ describes the original group only.
+        assert!(last.delta.is_none(), "{how}");
+        assert_eq!(metrics.leader_changes.len(), 1);
+    }
+}
+
+#[test]
+fn a_blind_leader_halts_rather_than_go_on_into_water_it_cannot_see() {
+    // The leader's sonar fails 25 m before it would first see the cuboid it is heading for.
+    let (_, recording, metrics) = run_bundled_with(
+        "formation-simple",
+        &["faults=[SonarBlackout(vehicle: Some(0), from_s: 50.0, to_s: 150.0)]"],
+    );
+    assert_eq!(metrics.outcome, "reached", "{}", metrics.outcome_detail);
+    for frame in recording
+        .frames
+        .iter()
+        .filter(|f| (70.0..150.0).contains(&f.time_s))
+    {
+        let leader = &frame.vehicles[0];
+        assert!(leader.nu.u < 0.3, "{} s: {}", frame.time_s, leader.nu.u);
+        assert_eq!(leader.behavior, BehaviorKind::Hold);
+    }
+    let after = frame_at(&recording, 200.0).vehicles[0];
+    assert!(after.nu.u > 1.0, "{}", after.nu.u);
+}
+
+#[test]
+fn a_vehicle_without_thrust_comes_to_rest_and_one_with_a_stuck_rudder_circles() {
+    let (_, recording, metrics) = run_bundled_with(
+        "formation-simple",
+        &[
+            "faults=[ThrustLost(vehicle: 1, at_s: 100.0), RudderStuck(vehicle: 2, at_s: 100.0, \
+           angle_deg: 10.0)]",
+        ],
+    );
+    // Neither can reach its place, so the run lasts to its end.
+    assert_eq!(metrics.outcome, "timeout");
+    let at = |t: f64| &frame_at(&recording, t).vehicles;
+    assert!(at(99.0)[1].nu.u > 0.4);
+    assert!(at(300.0)[1].nu.u.abs() < 0.05, "{}", at(300.0)[1].nu.u);
+    // The rudder held to port turns the vehicle counter-clockwise all the while.
+    let turning = recording
+        .frames
+        .iter()
+        .filter(|f| f.time_s > 150.0)
+        .all(|f| f.vehicles[2].nu.r > 0.0);
+    assert!(turning);
+}
+
+#[test]
+fn a_link_blackout_loses_every_message_sent_in_it() {
+    let count = |faults: &str| {
+        let overrides = [
+            format!("faults={faults}").parse().unwrap(),
+            "duration_s=30.0".parse().unwrap(),
+        ];
+        let scenario =
+            Scenario::load_with(&crate::scenario_path("formation-simple"), &overrides).unwrap();
+        let pilots = shoal_sim::proposed_pilots(&scenario).unwrap();
+        let mut sim = Simulation::new(&scenario, pilots).unwrap();
+        sim.run(&mut ());
+        sim.comms_counts()
+    };
+    let (sent, lost) = count("[]");
+    assert_eq!(lost, 0);
+    let (sent_b, lost_b) = count("[CommsBlackout(from_s: 10.0, to_s: 20.0)]");
+    assert_eq!(sent, sent_b);
+    // Three vehicles at 1 Hz, each message to two others: ten periods of six.
+    assert!((54..=66).contains(&lost_b), "{lost_b} of {sent_b}");
+    // One vehicle's link down: only what it sends and what is sent to it (four of six).
+    let (_, lost_c) = count("[CommsBlackout(vehicle: Some(1), from_s: 10.0, to_s: 20.0)]");
+    assert!((36..=44).contains(&lost_c), "{lost_c}");
+}
+
+/// Holds still (or runs at `speed` along +x) and notes, at each decision, whether its sonar
+/// returned anything.
+struct Probe {
+    speed: f64,
+    saw: Rc<RefCell<Vec<(f64, bool)>>>,
+}
+
+impl Pilot for Probe {
+    fn decide(&mut self, observation: &Observation<'_>, _: &mut Vec<Message>) -> Decision {
+        self.saw
+            .borrow_mut()
+            .push((observation.time_s, observation.scan.sees_anything()));
+        Decision {
+            command: Command {
+                speed: self.speed,
+                heading: 0.0,
+            },
+            behavior: BehaviorKind::MoveToGoal,
+            status: PilotStatus::Underway,
+            formation: None,
+        }
+    }
+}
+
+/// A vehicle that stops stays in the water, seen and touchable; one that disappears is
+/// neither: the vehicle behind it sees nothing from then on and runs through where it was.
+#[test]
+fn a_vehicle_that_disappears_is_neither_seen_nor_touched() {
+    let text = |how: &str| {
+        format!(
+            r#"(
+            name: "t",
+            duration_s: 120.0,
+            vehicles: [
+                (role: Leader, start: Some((0.0, 0.0, 0.0))),
+                (role: Follower, start: Some((30.0, 0.0, 0.0))),
+            ],
+            formation: Inline(spacing: 15.0, followers: 1),
+            narrow_formation: Inline(spacing: 15.0, followers: 1),
+            goal: (1000.0, 0.0),
+            faults: [VehicleLost(vehicle: 1, at_s: 5.0, how: {how})],
+        )"#
+        )
+    };
+    let mut outcomes = Vec::new();
+    for how in ["Stops", "Disappears"] {
+        let scenario = Scenario::from_ron(&text(how), "t.ron").unwrap();
+        let saw = Rc::new(RefCell::new(Vec::new()));
+        let pilots: Vec<Box<dyn Pilot>> = vec![
+            Box::new(Probe {
+                speed: 1.0,
+                saw: saw.clone(),
+            }),
+            Box::new(Probe {
+                speed: 0.0,
+                saw: Rc::new(RefCell::new(Vec::new())),
+            }),
+        ];
+        let mut sim = Simulation::new(&scenario, pilots).unwrap();
+        let outcome = sim.run(&mut ());
+        let seen_after = saw
+            .borrow()
+            .iter()
+            .filter(|(t, _)| *t > 6.0)
+            .any(|(_, seen)| *seen);
+        outcomes.push((outcome, seen_after));
+    }
+    assert!(
+        matches!(
+            outcomes[0],
+            (
+                Outcome::Collision {
+                    with: Contact::Vehicle(_),
+                    ..
+                },
+                true
+            )
+        ),
+        "{:?}",
+        outcomes[0]
+    );
+    assert!(
+        matches!(outcomes[1], (Outcome::Timeout { .. }, false)),
+        "{:?}",
+        outcomes[1]
+    );
+}
+
+#[test]
+fn a_run_whose_every_vehicle_is_lost_ends_so() {
+    let (_, _, metrics) = run_bundled_with(
+        "single-discrete",
+        &["faults=[VehicleLost(vehicle: 0, at_s: 30.0)]"],
+    );
+    assert_eq!(metrics.outcome, "all_lost");
+    assert!(
+        (metrics.sim_time_s - 30.0).abs() < 0.1,
+        "{}",
+        metrics.sim_time_s
+    );
+}
