@@ -536,6 +536,22 @@ impl Scan {
         self.hits.clear();
     }
 
+    /// The same ping as a vehicle that believes it was at `believed` places it: every return
+    /// and beam direction moved with the pose from [`Scan::pose`] to `believed` (ranges are what
+    /// the sonar measured, so they stay). A navigation error so displaces what the vehicle maps.
+    pub fn reframe(&mut self, believed: &Pose) {
+        let from = self.pose;
+        let turn = DVec2::from_angle(believed.heading - from.heading);
+        for hit in &mut self.hits {
+            hit.point_in_world =
+                believed.position + turn.rotate(hit.point_in_world - from.position);
+        }
+        for dir in &mut self.beam_dirs_in_world {
+            *dir = turn.rotate(*dir);
+        }
+        self.pose = *believed;
+    }
+
     /// Whether any beam returned an echo: the paper's "obstacle in the field of view".
     pub fn sees_anything(&self) -> bool {
         !self.hits.is_empty()

@@ -6,6 +6,7 @@
 pub mod algorithm;
 pub mod comms;
 pub mod metrics;
+pub mod navigation;
 mod nearby;
 pub mod record;
 // Nothing read from a user's files may panic: a failure is an error that says where.

@@ -17,6 +17,7 @@ use shoal_vehicle::{
 };
 
 use crate::comms::Comms;
+use crate::navigation::NavigationError;
 use crate::nearby::{HullGrid, pairs_within};
 use crate::scenario::faults::{Fault, Loss};
 use crate::scenario::{Role, Scenario, VehicleModel};
@@ -282,6 +283,8 @@ struct Agent {
     thrust_lost: bool,
     /// When it last broadcast as the group's leader, s.
     led_at_s: f64,
+    /// Its navigation's error (see [`crate::navigation`]).
+    navigation: NavigationError,
 }
 
 /// One run of a scenario with the given pilots.
@@ -300,6 +303,7 @@ pub struct Simulation<'s> {
     sonar_rng: ChaCha8Rng,
     comms_rng: ChaCha8Rng,
     current_rng: ChaCha8Rng,
+    navigation_rng: ChaCha8Rng,
     samples: Vec<VehicleSample>,
     hulls_buf: Vec<VehicleHull>,
     positions_buf: Vec<DVec2>,
@@ -400,6 +404,7 @@ impl<'s> Simulation<'s> {
                 rudder_stuck: None,
                 thrust_lost: false,
                 led_at_s: f64::NEG_INFINITY,
+                navigation: NavigationError::default(),
             });
         }
         let hull = scenario.model.hull();
@@ -423,6 +428,7 @@ impl<'s> Simulation<'s> {
             sonar_rng: seeded(scenario.seed, 1),
             comms_rng: seeded(scenario.seed, 2),
             current_rng: seeded(scenario.seed, 3),
+            navigation_rng: seeded(scenario.seed, 4),
             samples: Vec::with_capacity(agents.len()),
             hulls_buf: Vec::with_capacity(agents.len()),
             positions_buf: Vec::with_capacity(agents.len()),
@@ -495,9 +501,11 @@ impl<'s> Simulation<'s> {
             let heading = vehicle.heading_vector();
             let reading = DvlReading::perfect(state, heading, water_in_world);
             let drift = agent.current_estimator.update(heading, &reading, dt);
+            // The pilot's heading is in the frame its navigation believes; the autopilot steers
+            // by the same compass, so it is off by the same error.
             let mut command = agent.autopilot.update_course(
                 agent.decision.command.speed,
-                agent.decision.command.heading,
+                agent.decision.command.heading - agent.navigation.heading_error(),
                 state,
                 &drift,
                 dt,
@@ -586,6 +594,14 @@ impl<'s> Simulation<'s> {
                 &mut self.sonar_rng,
                 &mut agent.scan,
             );
+            let navigation = &self.scenario.vehicles[i].navigation;
+            if !navigation.is_perfect() {
+                let believed =
+                    agent
+                        .navigation
+                        .believed(navigation, t, &pose, &mut self.navigation_rng);
+                agent.scan.reframe(&believed);
+            }
             if blind {
                 // Nothing comes back; what the vehicle remembers stays as it was.
                 agent.scan.blank();
@@ -617,11 +633,17 @@ impl<'s> Simulation<'s> {
             }
             self.comms.deliver(t, id, &mut agent.inbox);
             let state = *self.fleet.get(id).state();
+            let pose = agent.navigation.believed(
+                &self.scenario.vehicles[id].navigation,
+                t,
+                &state.pose,
+                &mut self.navigation_rng,
+            );
             let observation = Observation {
                 time_s: t,
-                pose: state.pose,
+                pose,
                 speed: state.nu.u,
-                course: shoal_geom::wrap_angle(state.pose.heading + agent.autopilot.crab_angle()),
+                course: shoal_geom::wrap_angle(pose.heading + agent.autopilot.crab_angle()),
                 current: agent.current_estimator.estimate().current_in_world,
                 scan: &agent.scan,
                 hulls: agent.memory.hulls(),

@@ -183,6 +183,42 @@ fn a_blank_scan_is_the_scan_of_empty_water_from_the_same_pose() {
     assert!(!scan.blind && scan.sees_anything());
 }
 
+proptest! {
+    /// A ping reframed to a pose believed elsewhere is the ping of the same scene moved with
+    /// the vehicle: the returns keep their ranges and bearings from the believed pose, and
+    /// reframing back to the true pose gives the ping again.
+    #[test]
+    fn a_reframed_ping_moves_its_returns_with_the_believed_pose(
+        truth in pose(),
+        believed in pose(),
+    ) {
+        let world = World::new(vec![
+            Obstacle::circle(DVec2::new(20.0, 5.0), 4.0).unwrap(),
+            Obstacle::rect(DVec2::new(-10.0, 30.0), DVec2::new(8.0, 3.0), 0.4).unwrap(),
+            Obstacle::circle(DVec2::new(0.0, -25.0), 6.0).unwrap(),
+        ]);
+        let s = sonar(60.0, SonarNoise::default());
+        let scan = s.scan(&world, &[], &truth, &mut rng(0));
+        let mut moved = scan.clone();
+        moved.reframe(&believed);
+        prop_assert_eq!(moved.pose, believed);
+        prop_assert_eq!(&moved.beam_ranges, &scan.beam_ranges);
+        prop_assert_eq!(&moved.sector_ranges, &scan.sector_ranges);
+        for (a, b) in scan.hits.iter().zip(&moved.hits) {
+            let (ra, rb) = (truth.body_from_world(a.point_in_world), believed.body_from_world(b.point_in_world));
+            prop_assert!((ra - rb).length() < 1e-9, "{:?} {:?}", ra, rb);
+        }
+        for (k, dir) in moved.beam_dirs_in_world().iter().enumerate() {
+            let expected = heading_vector(believed.heading + s.beam_bearings()[k]);
+            prop_assert!((*dir - expected).length() < 1e-9);
+        }
+        moved.reframe(&truth);
+        for (a, b) in scan.hits.iter().zip(&moved.hits) {
+            prop_assert!(a.point_in_world.distance(b.point_in_world) < 1e-9);
+        }
+    }
+}
+
 #[test]
 fn other_vehicles_are_seen() {
     let s = sonar(60.0, SonarNoise::default());

@@ -22,6 +22,7 @@ use shoal_geom::{
 };
 use shoal_vehicle::{Current, Fossen3DofParams, GaussMarkov, Hull, KinematicParams, TimeStep};
 
+pub use crate::navigation::Navigation;
 pub use overrides::{Override, OverrideError};
 use raw::{RawCurrent, RawFormation, RawObstacle, RawRole, RawScenario};
 
@@ -264,6 +265,8 @@ pub struct VehicleSpec {
     pub slot: Option<usize>,
     /// Where it starts.
     pub start: Pose,
+    /// What its navigation tells its pilot of its pose.
+    pub navigation: Navigation,
 }
 
 /// Which vehicle model to simulate.
@@ -362,6 +365,58 @@ pub struct Scenario {
 
 struct Checker<'a> {
     origin: &'a str,
+}
+
+/// The largest navigation error accepted, m or m/sqrt(s): beyond it a vehicle does not know
+/// where it is at all.
+pub const MAX_NAVIGATION_ERROR_M: f64 = 1000.0;
+
+/// A section `navigation` (at `section`, as the file names it) validated.
+fn navigation(
+    c: &Checker<'_>,
+    section: &str,
+    raw: &raw::RawNavigation,
+) -> Result<Navigation, ScenarioError> {
+    let bounded = |field: &str, value: f64, max: f64, unit: &str| {
+        if value.is_finite() && (0.0..=max).contains(&value) {
+            Ok(value)
+        } else {
+            Err(c.invalid(
+                format!("{section}.{field}"),
+                compact(value),
+                format!("must be in [0, {max}] {unit}"),
+            ))
+        }
+    };
+    let bias = raw.heading_bias_deg;
+    if !bias.is_finite() || bias.abs() > 180.0 {
+        return Err(c.invalid(
+            format!("{section}.heading_bias_deg"),
+            compact(bias),
+            "must be within ±180 degrees",
+        ));
+    }
+    Ok(Navigation {
+        position_sigma: bounded(
+            "position_sigma_m",
+            raw.position_sigma_m,
+            MAX_NAVIGATION_ERROR_M,
+            "m",
+        )?,
+        drift: bounded(
+            "drift_m_per_sqrt_s",
+            raw.drift_m_per_sqrt_s,
+            MAX_NAVIGATION_ERROR_M,
+            "m/sqrt(s)",
+        )?,
+        heading_sigma: deg(bounded(
+            "heading_sigma_deg",
+            raw.heading_sigma_deg,
+            180.0,
+            "degrees",
+        )?),
+        heading_bias: deg(bias),
+    })
 }
 
 impl Checker<'_> {
@@ -780,6 +835,7 @@ impl Scenario {
             role: Role::Leader,
             slot: None,
             start: leader_start,
+            navigation: Navigation::default(),
         }];
         let mut file_index = vec![leader_raw];
         for (i, v) in raw
@@ -825,8 +881,16 @@ impl Scenario {
                 role: Role::Follower,
                 slot: Some(slot),
                 start,
+                navigation: Navigation::default(),
             });
             file_index.push(i);
+        }
+        let shared = navigation(&c, "navigation", &raw.navigation)?;
+        for (v, &i) in vehicles.iter_mut().zip(&file_index) {
+            v.navigation = match &raw.vehicles[i].navigation {
+                Some(own) => navigation(&c, &format!("vehicles[{i}].navigation"), own)?,
+                None => shared,
+            };
         }
 
         if let Some(field) = &raw.world.field {

@@ -99,11 +99,17 @@ pub fn apply(raw: &RawScenario, o: &Override) -> Result<RawScenario, OverrideErr
     ron::from_str::<Box<ron::value::RawValue>>(&o.value)
         .map_err(|e| err(format!("not a RON value: {}", e.code)))?;
     let path = parse_path(&o.path).map_err(err)?;
-    let text = canonical_ron(raw);
-    let tree = Parser::new(&text)
-        .value()
-        .map_err(|e| err(format!("internal: {e}")))?;
-    let (spliced, old) = splice(&text, &tree, &path, &o.value).map_err(err)?;
+    let mut text = canonical_ron(raw);
+    let (spliced, old) = loop {
+        let tree = Parser::new(&text)
+            .value()
+            .map_err(|e| err(format!("internal: {e}")))?;
+        match splice(&text, &tree, &path, &o.value) {
+            Ok(done) => break done,
+            Err(Unspliced::Written(with_default)) => text = with_default,
+            Err(Unspliced::Error(reason)) => return Err(err(reason)),
+        }
+    };
     ron::from_str::<RawScenario>(&spliced)
         .map(super::raw::with_wide_numbers)
         .map_err(|e| {
@@ -124,17 +130,39 @@ pub fn apply_all(raw: RawScenario, overrides: &[Override]) -> Result<RawScenario
 }
 
 /// Fields the canonical text leaves out while they hold their default (so that adding them kept
-/// the hashes of the scenarios without them), as `(path of the section, field, the default)`;
-/// the top level's path is empty.
-const OMITTED_WHEN_DEFAULT: &[(&str, &str, &str)] =
-    &[("world", "generator", "None"), ("", "faults", "[]")];
+/// the hashes of the scenarios without them), as `(path of the section, field)`; the top level's
+/// path is empty.
+const OMITTED_WHEN_DEFAULT: &[(&str, &str)] =
+    &[("world", "generator"), ("", "faults"), ("", "navigation")];
 
-/// The default of a field the canonical text leaves out while it holds it.
-fn omitted_default(section: &str, field: &str) -> Option<&'static str> {
+/// The canonical text of the default of a field the canonical text leaves out while it holds it.
+fn omitted_default(section: &str, field: &str) -> Option<String> {
+    // A vehicle's own navigation, `None` unless given.
+    if field == "navigation" && section.starts_with("vehicles[") {
+        return Some("None".to_string());
+    }
     OMITTED_WHEN_DEFAULT
         .iter()
-        .find(|(s, f, _)| *s == section && *f == field)
-        .map(|(_, _, default)| *default)
+        .any(|&(s, f)| s == section && f == field)
+        .then(|| match field {
+            "generator" => "None".to_string(),
+            "faults" => "[]".to_string(),
+            _ => ron::ser::to_string(&super::raw::RawNavigation::default())
+                .unwrap_or_else(|_| "()".to_string()),
+        })
+}
+
+/// Why a splice did not give the text: an error, or a section left out at its default that had
+/// to be written first (the text with it, to splice into again).
+enum Unspliced {
+    Error(String),
+    Written(String),
+}
+
+impl From<String> for Unspliced {
+    fn from(reason: String) -> Self {
+        Self::Error(reason)
+    }
 }
 
 /// One step of a path.
@@ -257,7 +285,7 @@ fn splice(
     root: &Node,
     path: &[Step],
     value: &str,
-) -> Result<(String, Option<String>), String> {
+) -> Result<(String, Option<String>), Unspliced> {
     let mut node = root;
     let mut at = String::new();
     for (k, step) in path.iter().enumerate() {
@@ -283,7 +311,16 @@ fn splice(
                     Some((_, child)) => child,
                     None if let Some(default) = omitted_default(&at, f) => {
                         let whole = format!("{}{}{f}", at, if at.is_empty() { "" } else { "." });
+                        let close = span.1 - 1;
+                        let comma = if fields.is_empty() { "" } else { "," };
+                        let with =
+                            |v: &str| format!("{}{comma}{f}:{v}{}", &text[..close], &text[close..]);
                         if k + 1 < path.len() {
+                            // A section is written out at its default to go into it; an
+                            // option or a list must be given whole.
+                            if default.starts_with('(') {
+                                return Err(Unspliced::Written(with(&default)));
+                            }
                             return Err(format!(
                                 "`{whole}` is {default}: give it whole first (e.g. --set \
                                  {whole}={})",
@@ -292,22 +329,19 @@ fn splice(
                                 } else {
                                     "[..]"
                                 }
-                            ));
+                            )
+                            .into());
                         }
                         // The field is left out of the canonical text at its default: add it.
-                        let close = span.1 - 1;
-                        let comma = if fields.is_empty() { "" } else { "," };
-                        return Ok((
-                            format!("{}{comma}{f}:{value}{}", &text[..close], &text[close..]),
-                            Some(default.to_string()),
-                        ));
+                        return Ok((with(value), Some(default)));
                     }
                     None => {
                         let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
                         return Err(format!(
                             "{here} has no field `{f}`; it has: {}",
                             names.join(", ")
-                        ));
+                        )
+                        .into());
                     }
                 }
             }
@@ -318,7 +352,8 @@ fn splice(
                         return Err(format!(
                             "{here} has {} elements; index {i} is out of range",
                             items.len()
-                        ));
+                        )
+                        .into());
                     }
                 }
             }
@@ -332,7 +367,9 @@ fn splice(
                             match step {
                                 Step::Field(name) => inner = format!("{{{name:?}:{inner}}}"),
                                 Step::Index(_) => {
-                                    return Err(format!("{here} has no key `{f}` to index into"));
+                                    return Err(
+                                        format!("{here} has no key `{f}` to index into").into()
+                                    );
                                 }
                             }
                         }
@@ -347,19 +384,18 @@ fn splice(
             (Node::Leaf { text: t, .. }, _) if t == "None" || t == "r#None" => {
                 return Err(format!(
                     "{here} is None: give it whole first (e.g. --set {at}=Some(..))"
-                ));
+                )
+                .into());
             }
             (other, Step::Field(f)) => {
-                return Err(format!(
-                    "{here} is {} and has no field `{f}`",
-                    other.describe()
-                ));
+                return Err(
+                    format!("{here} is {} and has no field `{f}`", other.describe()).into(),
+                );
             }
             (other, Step::Index(i)) => {
-                return Err(format!(
-                    "{here} is {} and has no element [{i}]",
-                    other.describe()
-                ));
+                return Err(
+                    format!("{here} is {} and has no element [{i}]", other.describe()).into(),
+                );
             }
         };
         at.push_str(&step.to_string());

@@ -74,6 +74,11 @@ pub struct RawScenario {
     /// The acoustic link.
     #[serde(default)]
     pub comms: RawComms,
+    /// What each vehicle's navigation tells its pilot of its own pose (the true pose by
+    /// default). Left out of the canonical text while perfect, so scenarios without it keep
+    /// their hash.
+    #[serde(default, skip_serializing_if = "RawNavigation::is_perfect")]
+    pub navigation: RawNavigation,
     /// The ocean current.
     #[serde(default)]
     pub current: RawCurrent,
@@ -323,6 +328,45 @@ pub struct RawVehicle {
     /// Start `(x, y, heading_deg)`; a follower without one starts at its slot.
     #[serde(default)]
     pub start: Option<(f64, f64, f64)>,
+    /// This vehicle's navigation, in place of the scenario's `navigation`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<RawNavigation>,
+}
+
+/// A vehicle's navigation: the pose its pilot is given is the true one plus an error made of a
+/// drift (a random walk of the position, as dead reckoning between fixes accumulates), a fresh
+/// noise on every fix, and a compass error. The sonar's returns are placed from the believed
+/// pose, so what the vehicle maps moves with its error; the simulator's checks use the truth.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct RawNavigation {
+    /// Noise of each position fix, m (one standard deviation along each axis).
+    pub position_sigma_m: f64,
+    /// Drift of the position estimate, m/sqrt(s): a random walk whose spread grows with the
+    /// square root of time (0.25 is about 7.5 m after 15 minutes).
+    pub drift_m_per_sqrt_s: f64,
+    /// Noise of each heading fix, degrees (one standard deviation).
+    pub heading_sigma_deg: f64,
+    /// A constant compass error, degrees (the believed heading minus the true one).
+    pub heading_bias_deg: f64,
+}
+
+impl Default for RawNavigation {
+    fn default() -> Self {
+        Self {
+            position_sigma_m: 0.0,
+            drift_m_per_sqrt_s: 0.0,
+            heading_sigma_deg: 0.0,
+            heading_bias_deg: 0.0,
+        }
+    }
+}
+
+impl RawNavigation {
+    /// Whether it tells the true pose.
+    pub fn is_perfect(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// A vehicle's role.

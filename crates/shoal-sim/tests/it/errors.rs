@@ -235,6 +235,57 @@ fn faults_that_cannot_happen_are_refused_with_the_field() {
     assert_eq!(s.faults.len(), 2);
 }
 
+/// A navigation error is a spread or a drift (not negative, not infinite) and a compass error
+/// within a half turn; a vehicle's own section is named by its place in the file.
+#[test]
+fn navigation_errors_that_cannot_be_are_refused_with_the_field() {
+    let cases = [
+        (
+            "navigation: (position_sigma_m: -1.0),",
+            "navigation.position_sigma_m",
+        ),
+        (
+            "navigation: (drift_m_per_sqrt_s: 1e9),",
+            "navigation.drift_m_per_sqrt_s",
+        ),
+        (
+            "navigation: (heading_sigma_deg: 200.0),",
+            "navigation.heading_sigma_deg",
+        ),
+        (
+            "navigation: (heading_bias_deg: -181.0),",
+            "navigation.heading_bias_deg",
+        ),
+    ];
+    for (section, expected) in cases {
+        let text = GOOD.replace(
+            "goal: (100.0, 0.0),",
+            &format!("goal: (100.0, 0.0),\n    {section}"),
+        );
+        match Scenario::from_ron(&text, "bad.ron") {
+            Err(ScenarioError::Invalid { field, .. }) => assert_eq!(field, expected),
+            other => panic!("{section}: {other:?}"),
+        }
+    }
+    let own = GOOD.replace(
+        "start: Some((0.0, 0.0, 0.0))",
+        "start: Some((0.0, 0.0, 0.0)), navigation: Some((position_sigma_m: f64::NAN))",
+    );
+    let own = own.replace("f64::NAN", "NaN");
+    match Scenario::from_ron(&own, "bad.ron") {
+        Err(ScenarioError::Invalid { field, .. }) => {
+            assert_eq!(field, "vehicles[0].navigation.position_sigma_m")
+        }
+        other => panic!("{other:?}"),
+    }
+    let fine = GOOD.replace(
+        "start: Some((0.0, 0.0, 0.0))",
+        "start: Some((0.0, 0.0, 0.0)), navigation: Some((heading_bias_deg: 3.0))",
+    );
+    let s = Scenario::from_ron(&fine, "good.ron").unwrap();
+    assert!((s.vehicles[0].navigation.heading_bias - 3f64.to_radians()).abs() < 1e-15);
+}
+
 #[test]
 fn a_missing_file_is_an_io_error() {
     let e = Scenario::load(std::path::Path::new("/no/such/file.ron")).unwrap_err();

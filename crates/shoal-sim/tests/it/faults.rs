@@ -267,3 +267,95 @@ fn a_run_whose_every_vehicle_is_lost_ends_so() {
         metrics.sim_time_s
     );
 }
+
+/// Notes the pose it is told and where its sonar's returns are, at every decision.
+struct Witness {
+    told: Rc<
+        RefCell<
+            Vec<(
+                f64,
+                shoal_sim::shoal_geom::Pose,
+                Vec<shoal_sim::shoal_geom::DVec2>,
+            )>,
+        >,
+    >,
+}
+
+impl Pilot for Witness {
+    fn decide(&mut self, observation: &Observation<'_>, _: &mut Vec<Message>) -> Decision {
+        self.told.borrow_mut().push((
+            observation.time_s,
+            observation.pose,
+            observation
+                .scan
+                .hits
+                .iter()
+                .map(|h| h.point_in_world)
+                .collect(),
+        ));
+        Decision {
+            command: Command {
+                speed: 1.0,
+                heading: 0.0,
+            },
+            behavior: BehaviorKind::MoveToGoal,
+            status: PilotStatus::Underway,
+            formation: None,
+        }
+    }
+}
+
+/// With a navigation error the pilot is told a pose off the truth by the error's statistics,
+/// and its sonar's returns are placed from that pose: seen from the truth, they lie on the
+/// true obstacle.
+#[test]
+fn a_navigation_error_moves_the_pose_a_pilot_is_told_and_what_its_sonar_shows() {
+    let text = r#"(
+        name: "t",
+        duration_s: 60.0,
+        vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],
+        formation: Single,
+        narrow_formation: Single,
+        goal: (500.0, 0.0),
+        world: (obstacles: [Circle(center: (90.0, 3.0), radius: 8.0)]),
+        navigation: (position_sigma_m: 2.0, heading_bias_deg: 10.0),
+    )"#;
+    let scenario = Scenario::from_ron(text, "t.ron").unwrap();
+    let told = Rc::new(RefCell::new(Vec::new()));
+    let pilots: Vec<Box<dyn Pilot>> = vec![Box::new(Witness { told: told.clone() })];
+    let mut recorder = shoal_sim::Recorder::new(&scenario);
+    Simulation::new(&scenario, pilots)
+        .unwrap()
+        .run(&mut recorder);
+    let recording = recorder.into_recording();
+    let mut squares = Vec::new();
+    let mut hits = 0;
+    for (t, pose, returns) in told.borrow().iter() {
+        let truth = recording
+            .frames
+            .iter()
+            .find(|f| (f.time_s - t).abs() < 1e-9)
+            .map(|f| f.vehicles[0].pose)
+            .unwrap();
+        squares.push(pose.position.distance_squared(truth.position));
+        let heading_error = shoal_sim::shoal_geom::angle_diff(pose.heading, truth.heading);
+        assert!(
+            (heading_error - 10f64.to_radians()).abs() < 1e-9,
+            "{heading_error}"
+        );
+        for p in returns {
+            let seen_from_truth = truth.world_from_body(pose.body_from_world(*p));
+            let off = seen_from_truth.distance(shoal_sim::shoal_geom::DVec2::new(90.0, 3.0));
+            assert!((off - 8.0).abs() < 1e-6, "{off}");
+            hits += 1;
+        }
+    }
+    assert!(hits > 50, "{hits}");
+    // Two axes of variance 4 m² each: a mean square of 8 m².
+    let mean_square = squares.iter().sum::<f64>() / squares.len() as f64;
+    assert!(
+        (5.5..11.0).contains(&mean_square),
+        "{mean_square} over {}",
+        squares.len()
+    );
+}

@@ -120,6 +120,40 @@ fn options_are_looked_through_and_none_must_be_given_whole() {
     assert_eq!(r.world.field.as_ref().unwrap().count, 3);
 }
 
+/// Sections the canonical text leaves out at their default (so that scenarios without them
+/// keep their hash) can still be set, whole or by field; a list must be given whole.
+#[test]
+fn sections_left_out_at_their_default_are_set_whole_or_by_field() {
+    let base = raw("formation-simple");
+    assert!(!canonical_ron(&base).contains("navigation"));
+    assert!(!canonical_ron(&base).contains("faults"));
+    let r = set(&base, "navigation.drift_m_per_sqrt_s=0.3").unwrap();
+    assert_eq!(r.navigation.drift_m_per_sqrt_s, 0.3);
+    assert_eq!(r.navigation.position_sigma_m, 0.0);
+    let r = set(&r, "navigation.heading_bias_deg=2.0").unwrap();
+    assert_eq!(
+        (
+            r.navigation.drift_m_per_sqrt_s,
+            r.navigation.heading_bias_deg
+        ),
+        (0.3, 2.0)
+    );
+    let r = set(&base, "navigation=(position_sigma_m: 1.5)").unwrap();
+    assert_eq!(r.navigation.position_sigma_m, 1.5);
+    let r = set(
+        &base,
+        "vehicles[1].navigation=Some((heading_sigma_deg: 3.0))",
+    )
+    .unwrap();
+    assert_eq!(r.vehicles[1].navigation.unwrap().heading_sigma_deg, 3.0);
+    let r = set(&base, "faults=[ThrustLost(vehicle: 1, at_s: 5.0)]").unwrap();
+    assert_eq!(r.faults.len(), 1);
+    let e = set(&base, "faults[0].at_s=3.0").unwrap_err();
+    assert!(e.contains("give it whole first"), "{e}");
+    let e = set(&base, "navigation.drift=0.3").unwrap_err();
+    assert!(e.contains("drift"), "{e}");
+}
+
 #[test]
 fn a_missing_baseline_table_is_created() {
     let base = raw("single-discrete");
