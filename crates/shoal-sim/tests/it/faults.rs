@@ -268,17 +268,16 @@ fn a_run_whose_every_vehicle_is_lost_ends_so() {
     );
 }
 
+/// What a witness was told at each decision: the time, its pose, its sonar's returns.
+type Told = Vec<(
+    f64,
+    shoal_sim::shoal_geom::Pose,
+    Vec<shoal_sim::shoal_geom::DVec2>,
+)>;
+
 /// Notes the pose it is told and where its sonar's returns are, at every decision.
 struct Witness {
-    told: Rc<
-        RefCell<
-            Vec<(
-                f64,
-                shoal_sim::shoal_geom::Pose,
-                Vec<shoal_sim::shoal_geom::DVec2>,
-            )>,
-        >,
-    >,
+    told: Rc<RefCell<Told>>,
 }
 
 impl Pilot for Witness {
