@@ -11,6 +11,76 @@ use shoal_geom::DVec2;
 
 use crate::scenario::CommsConfig;
 
+/// What decides whether a message is lost on its way to one recipient, and when it arrives:
+/// independent losses, or bursts (a two-state Gilbert-Elliott channel per sender and recipient),
+/// and a jitter on the latency that keeps the link first in, first out.
+#[derive(Debug, Clone)]
+struct Channel {
+    config: CommsConfig,
+    /// Per sender and recipient (`from * vehicles + to`), whether the link is in a burst of
+    /// losses; empty without bursts.
+    in_burst: Vec<bool>,
+    vehicles: usize,
+    /// The latest delivery time handed out, s: a later message never arrives before it.
+    latest_delivery_s: f64,
+}
+
+impl Channel {
+    fn new(config: CommsConfig, vehicles: usize) -> Self {
+        Self {
+            config,
+            in_burst: if config.burst_length.is_some() {
+                vec![false; vehicles * vehicles]
+            } else {
+                Vec::new()
+            },
+            vehicles,
+            latest_delivery_s: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Whether a message from `from` to `to` is lost to the channel (range and blackouts
+    /// aside): one draw, when there are losses at all.
+    fn loses(&mut self, from: usize, to: usize, rng: &mut ChaCha8Rng) -> bool {
+        let p = self.config.loss_probability;
+        if p <= 0.0 {
+            return false;
+        }
+        let Some(length) = self.config.burst_length else {
+            return rng.random_bool(p);
+        };
+        // A burst lasts `length` messages on average; bursts start as often as keeps the
+        // long-run loss at `p` (validation keeps the rate a probability).
+        let Some(state) = self.in_burst.get_mut(from * self.vehicles + to) else {
+            return rng.random_bool(p);
+        };
+        let leave = 1.0 / length;
+        let enter = if p < 1.0 {
+            (p * leave / (1.0 - p)).min(1.0)
+        } else {
+            1.0
+        };
+        *state = if *state {
+            !rng.random_bool(leave.clamp(0.0, 1.0)) || p >= 1.0
+        } else {
+            rng.random_bool(enter)
+        };
+        *state
+    }
+
+    /// When a message sent at `now_s` arrives: after the latency and a jitter drawn for the
+    /// transmission, never before the one sent before it.
+    fn delivery(&mut self, now_s: f64, rng: &mut ChaCha8Rng) -> f64 {
+        let mut at = now_s + self.config.latency_s;
+        if self.config.jitter_s > 0.0 {
+            at += self.config.jitter_s * rng.random::<f64>();
+            at = at.max(self.latest_delivery_s);
+        }
+        self.latest_delivery_s = at;
+        at
+    }
+}
+
 /// One transmission, heard by every other vehicle but those in `missed`.
 #[derive(Debug, Clone)]
 struct Broadcast {
@@ -24,6 +94,7 @@ struct Broadcast {
 #[derive(Debug, Clone)]
 pub struct Comms {
     config: CommsConfig,
+    channel: Channel,
     last_sent_s: Vec<f64>,
     /// Every transmission not yet delivered to every recipient, in the order sent. Every message
     /// takes the same latency, so that is also the order they arrive in. Each is kept once, not
@@ -43,6 +114,7 @@ impl Comms {
     pub fn new(config: CommsConfig, vehicles: usize) -> Self {
         Self {
             config,
+            channel: Channel::new(config, vehicles),
             last_sent_s: vec![f64::NEG_INFINITY; vehicles],
             in_flight: VecDeque::new(),
             first_seq: 0,
@@ -91,8 +163,7 @@ impl Comms {
                     .config
                     .range_m
                     .is_none_or(|r| positions[from].distance(positions[to]) <= r);
-                let lost = self.config.loss_probability > 0.0
-                    && rng.random_bool(self.config.loss_probability);
+                let lost = self.channel.loses(from, to, rng);
                 if !in_range || lost || is_down(from) || is_down(to) {
                     missed.push(to);
                 }
@@ -101,7 +172,7 @@ impl Comms {
         self.sent += recipients.saturating_sub(usize::from(from < recipients)) as u64;
         self.lost += missed.len() as u64;
         self.in_flight.push_back(Broadcast {
-            deliver_at_s: now_s + self.config.latency_s,
+            deliver_at_s: self.channel.delivery(now_s, rng),
             message,
             missed,
         });
@@ -155,6 +226,7 @@ mod plain {
     #[derive(Debug)]
     pub(super) struct PerRecipient {
         config: CommsConfig,
+        channel: Channel,
         last_sent_s: Vec<f64>,
         in_flight: Vec<VecDeque<(f64, Message)>>,
         pub(super) sent: u64,
@@ -165,6 +237,7 @@ mod plain {
         pub(super) fn new(config: CommsConfig, vehicles: usize) -> Self {
             Self {
                 config,
+                channel: Channel::new(config, vehicles),
                 last_sent_s: vec![f64::NEG_INFINITY; vehicles],
                 in_flight: vec![VecDeque::new(); vehicles],
                 sent: 0,
@@ -191,6 +264,7 @@ mod plain {
                 return;
             }
             self.last_sent_s[from] = now_s;
+            let mut arrivals = Vec::new();
             for to in 0..positions.len() {
                 if to == from {
                     continue;
@@ -200,13 +274,16 @@ mod plain {
                     .config
                     .range_m
                     .is_none_or(|r| positions[from].distance(positions[to]) <= r);
-                let lost = self.config.loss_probability > 0.0
-                    && rng.random_bool(self.config.loss_probability);
+                let lost = self.channel.loses(from, to, rng);
                 if !in_range || lost || down[from] || down[to] {
                     self.lost += 1;
                     continue;
                 }
-                self.in_flight[to].push_back((now_s + self.config.latency_s, message.clone()));
+                arrivals.push(to);
+            }
+            let at = self.channel.delivery(now_s, rng);
+            for to in arrivals {
+                self.in_flight[to].push_back((at, message.clone()));
             }
         }
 
@@ -245,8 +322,17 @@ mod tests {
             decisions in 1usize..30,
             seed in 0u64..1000,
             down_mask in 0u32..4096,
+            jitter_s in prop::sample::select(vec![0.0, 0.4, 3.0]),
+            burst_length in prop::option::of(1.0..20.0f64),
         ) {
-            let config = CommsConfig { period_s, latency_s, loss_probability, range_m };
+            let config = CommsConfig {
+                period_s,
+                latency_s,
+                loss_probability,
+                range_m,
+                jitter_s,
+                burst_length,
+            };
             let n = positions.len();
             let positions: Vec<DVec2> = positions.iter().map(|&(x, y)| DVec2::new(x, y)).collect();
             let (mut shared, mut plain) = (Comms::new(config, n), PerRecipient::new(config, n));
@@ -277,5 +363,67 @@ mod tests {
             }
             prop_assert_eq!((shared.sent(), shared.lost()), (plain.sent, plain.lost));
         }
+    }
+
+    fn config(loss_probability: f64, burst_length: Option<f64>, jitter_s: f64) -> CommsConfig {
+        CommsConfig {
+            period_s: 1.0,
+            latency_s: 0.2,
+            loss_probability,
+            range_m: None,
+            jitter_s,
+            burst_length,
+        }
+    }
+
+    /// Bursts of losses last `burst_length` messages on average, and the link loses
+    /// `loss_probability` of its messages in the long run; independent losses come in runs of
+    /// 1 / (1 - p).
+    #[test]
+    fn bursts_have_their_mean_length_and_keep_the_loss_rate() {
+        for (p, length) in [
+            (0.3, Some(5.0)),
+            (0.1, Some(1.0)),
+            (0.5, Some(20.0)),
+            (0.3, None),
+        ] {
+            let mut channel = Channel::new(config(p, length, 0.0), 2);
+            let mut rng = ChaCha8Rng::seed_from_u64(3);
+            let n = 400_000;
+            let losses: Vec<bool> = (0..n).map(|_| channel.loses(0, 1, &mut rng)).collect();
+            let lost = losses.iter().filter(|&&l| l).count() as f64;
+            let runs = losses.windows(2).filter(|w| w[1] && !w[0]).count() as f64;
+            let rate = lost / n as f64;
+            let mean_run = lost / runs;
+            let expected = length.unwrap_or(1.0 / (1.0 - p));
+            assert!((rate - p).abs() < 0.01, "p {p}: rate {rate}");
+            assert!(
+                (mean_run / expected - 1.0).abs() < 0.05,
+                "p {p}, {length:?}: runs of {mean_run}"
+            );
+        }
+    }
+
+    /// A jitter delays each transmission by up to `jitter_s` past the latency, and a message
+    /// never arrives before the one sent before it.
+    #[test]
+    fn jitter_delays_within_its_bound_and_keeps_the_order() {
+        let mut channel = Channel::new(config(0.0, None, 3.0), 2);
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut last = f64::NEG_INFINITY;
+        let mut spread: f64 = 0.0;
+        for k in 0..10_000 {
+            let now = k as f64;
+            let at = channel.delivery(now, &mut rng);
+            assert!(
+                at >= last && at >= now + 0.2 && at <= now + 3.2,
+                "{now}: {at}"
+            );
+            spread = spread.max(at - now - 0.2);
+            last = at;
+        }
+        assert!(spread > 2.9, "{spread}");
+        let mut plain = Channel::new(config(0.0, None, 0.0), 2);
+        assert_eq!(plain.delivery(7.0, &mut rng), 7.2);
     }
 }

@@ -302,6 +302,10 @@ pub struct CommsConfig {
     pub loss_probability: f64,
     /// Maximum range, m.
     pub range_m: Option<f64>,
+    /// Largest extra delay of a message, s (uniform from 0; the link stays first in, first out).
+    pub jitter_s: f64,
+    /// Mean length of a burst of losses, in messages (`None`: each message lost on its own).
+    pub burst_length: Option<f64>,
 }
 
 /// A validated scenario.
@@ -366,6 +370,10 @@ pub struct Scenario {
 struct Checker<'a> {
     origin: &'a str,
 }
+
+/// The longest mean burst of lost messages accepted, messages (a link down for good is a
+/// blackout, `faults`).
+pub const MAX_BURST_LENGTH: f64 = 1e6;
 
 /// The largest navigation error accepted, m or m/sqrt(s): beyond it a vehicle does not know
 /// where it is at all.
@@ -1121,6 +1129,33 @@ impl Scenario {
             range_m: match m.range_m {
                 Some(r) => Some(c.positive("comms.range_m", r)?),
                 None => None,
+            },
+            jitter_s: c.non_negative("comms.jitter_s", m.jitter_s)?,
+            burst_length: match m.burst_length {
+                None => None,
+                Some(length) => {
+                    // Bursts of mean length L start at rate p / (L (1 - p)) per message, which
+                    // must be a probability: L >= p / (1 - p).
+                    let p = m.loss_probability;
+                    let shortest = if p < 1.0 {
+                        (p / (1.0 - p)).max(1.0)
+                    } else {
+                        1.0
+                    };
+                    if !length.is_finite() || length < shortest || length > MAX_BURST_LENGTH {
+                        return Err(c.invalid(
+                            "comms.burst_length",
+                            compact(length),
+                            format!(
+                                "must be at least {} messages (1, and p / (1 - p) for \
+                                 loss_probability p = {}) and at most {MAX_BURST_LENGTH:e}",
+                                compact(shortest),
+                                compact(p)
+                            ),
+                        ));
+                    }
+                    Some(length)
+                }
             },
         };
 

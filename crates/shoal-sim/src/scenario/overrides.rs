@@ -132,8 +132,13 @@ pub fn apply_all(raw: RawScenario, overrides: &[Override]) -> Result<RawScenario
 /// Fields the canonical text leaves out while they hold their default (so that adding them kept
 /// the hashes of the scenarios without them), as `(path of the section, field)`; the top level's
 /// path is empty.
-const OMITTED_WHEN_DEFAULT: &[(&str, &str)] =
-    &[("world", "generator"), ("", "faults"), ("", "navigation")];
+const OMITTED_WHEN_DEFAULT: &[(&str, &str)] = &[
+    ("world", "generator"),
+    ("", "faults"),
+    ("", "navigation"),
+    ("comms", "jitter_s"),
+    ("comms", "burst_length"),
+];
 
 /// The canonical text of the default of a field the canonical text leaves out while it holds it.
 fn omitted_default(section: &str, field: &str) -> Option<String> {
@@ -145,8 +150,9 @@ fn omitted_default(section: &str, field: &str) -> Option<String> {
         .iter()
         .any(|&(s, f)| s == section && f == field)
         .then(|| match field {
-            "generator" => "None".to_string(),
+            "generator" | "burst_length" => "None".to_string(),
             "faults" => "[]".to_string(),
+            "jitter_s" => "0.0".to_string(),
             _ => ron::ser::to_string(&super::raw::RawNavigation::default())
                 .unwrap_or_else(|_| "()".to_string()),
         })

@@ -644,6 +644,21 @@ pub struct RawComms {
     pub loss_probability: f64,
     /// Messages do not reach farther than this, m (none: unlimited).
     pub range_m: Option<f64>,
+    /// Largest extra delay of a message beyond `latency_s`, s: each transmission is late by a
+    /// uniform draw up to this, and never arrives before the one sent before it (the link
+    /// stays first in, first out). Left out of the canonical text at 0.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub jitter_s: f64,
+    /// Losses come in bursts of this many messages on average, per sender and recipient (a
+    /// two-state Gilbert-Elliott channel whose long-run loss is `loss_probability`); `None`:
+    /// each message is lost on its own. Left out of the canonical text when `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub burst_length: Option<f64>,
+}
+
+/// Whether a number is zero (a field left out of the canonical text at its default).
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl Default for RawComms {
@@ -653,6 +668,8 @@ impl Default for RawComms {
             latency_s: 0.2,
             loss_probability: 0.0,
             range_m: None,
+            jitter_s: 0.0,
+            burst_length: None,
         }
     }
 }

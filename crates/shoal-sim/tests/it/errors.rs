@@ -166,6 +166,20 @@ fn other_inconsistencies_are_named() {
             "comms.loss_probability",
         ),
         (
+            GOOD.replace(
+                "goal: (100.0, 0.0),",
+                "goal: (100.0, 0.0),\n    comms: (loss_probability: 0.9, burst_length: Some(2.0)),",
+            ),
+            "comms.burst_length",
+        ),
+        (
+            GOOD.replace(
+                "goal: (100.0, 0.0),",
+                "goal: (100.0, 0.0),\n    comms: (jitter_s: -1.0),",
+            ),
+            "comms.jitter_s",
+        ),
+        (
             GOOD.replace("(role: Leader,", "(role: Follower,"),
             "vehicles",
         ),
