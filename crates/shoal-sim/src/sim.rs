@@ -290,7 +290,12 @@ struct Agent {
 /// One run of a scenario with the given pilots.
 pub struct Simulation<'s> {
     scenario: &'s Scenario,
-    sonar: Sonar,
+    /// The sonars of the run, one per distinct configuration.
+    sonars: Vec<Sonar>,
+    /// Each vehicle's sonar, by index into `sonars`.
+    sonar_of: Vec<usize>,
+    /// The farthest any sonar reaches, m.
+    sonar_reach: f64,
     agents: Vec<Agent>,
     fleet: Fleet,
     /// The autopilots' commands of the current step, by id.
@@ -409,6 +414,23 @@ impl<'s> Simulation<'s> {
         }
         let hull = scenario.model.hull();
         let dt = scenario.dt.seconds();
+        let mut configs: Vec<shoal_geom::SonarConfig> = Vec::new();
+        let mut sonar_of = Vec::with_capacity(scenario.vehicles.len());
+        for spec in &scenario.vehicles {
+            let index = configs
+                .iter()
+                .position(|c| *c == spec.sonar)
+                .unwrap_or_else(|| {
+                    configs.push(spec.sonar);
+                    configs.len() - 1
+                });
+            sonar_of.push(index);
+        }
+        let sonars = configs
+            .into_iter()
+            .map(Sonar::new)
+            .collect::<Result<Vec<_>, _>>()?;
+        let sonar_reach = sonars.iter().map(Sonar::max_range).fold(0.0, f64::max);
         let (mut onsets, blackouts): (Vec<Fault>, Vec<Fault>) =
             scenario.faults.iter().partition(|f| f.end_s().is_none());
         onsets.sort_by(|a, b| a.start_s().total_cmp(&b.start_s()));
@@ -419,7 +441,9 @@ impl<'s> Simulation<'s> {
             link_down: vec![false; agents.len()],
             leader: scenario.leader().id,
             discarded: Vec::new(),
-            sonar: Sonar::new(scenario.sonar)?,
+            sonars,
+            sonar_of,
+            sonar_reach,
             comms: Comms::new(scenario.comms, agents.len()),
             commands: Vec::with_capacity(agents.len()),
             fleet,
@@ -573,10 +597,9 @@ impl<'s> Simulation<'s> {
             )
         }));
         let agents = &self.agents;
-        self.hull_grid
-            .rebuild(&self.hulls, self.sonar.max_range(), |i| {
-                agents[i].lost == Some(Loss::Disappears)
-            });
+        self.hull_grid.rebuild(&self.hulls, self.sonar_reach, |i| {
+            agents[i].lost == Some(Loss::Disappears)
+        });
         for i in 0..self.agents.len() {
             if self.agents[i].lost.is_some() {
                 continue;
@@ -587,7 +610,7 @@ impl<'s> Simulation<'s> {
             self.hull_grid
                 .near_into(&self.hulls, pose.position, i, &mut self.hulls_buf);
             let agent = &mut self.agents[i];
-            self.sonar.scan_into(
+            self.sonars[self.sonar_of[i]].scan_into(
                 &self.scenario.world,
                 &self.hulls_buf,
                 &pose,
@@ -699,8 +722,6 @@ impl<'s> Simulation<'s> {
         on_record_rate: bool,
         decided: bool,
     ) {
-        let range = self.scenario.sonar.max_range;
-        let reach = range + self.hull_length;
         self.samples.clear();
         self.hulls.clear();
         self.nearest.clear();
@@ -720,6 +741,9 @@ impl<'s> Simulation<'s> {
                 self.hull_radius,
             );
             let probes = probe_points(&hull);
+            // The clearance is reported up to the vehicle's own sonar range.
+            let range = spec.sonar.max_range;
+            let reach = range + self.hull_length;
             let mut nearest =
                 agent
                     .near

@@ -267,6 +267,8 @@ pub struct VehicleSpec {
     pub start: Pose,
     /// What its navigation tells its pilot of its pose.
     pub navigation: Navigation,
+    /// Its sonar (the scenario's, or its own).
+    pub sonar: SonarConfig,
 }
 
 /// Which vehicle model to simulate.
@@ -378,6 +380,61 @@ pub const MAX_BURST_LENGTH: f64 = 1e6;
 /// The largest navigation error accepted, m or m/sqrt(s): beyond it a vehicle does not know
 /// where it is at all.
 pub const MAX_NAVIGATION_ERROR_M: f64 = 1000.0;
+
+/// A section `sonar` (at `section`, as the file names it) validated.
+fn sonar_config(
+    c: &Checker<'_>,
+    section: &str,
+    s: &raw::RawSonar,
+) -> Result<SonarConfig, ScenarioError> {
+    let sonar = SonarConfig {
+        opening: deg(s.opening_deg),
+        max_range: s.range,
+        sectors: s.sectors,
+        beams_per_sector: s.beams_per_sector,
+        noise: SonarNoise {
+            range_sigma: s.range_sigma,
+            dropout_probability: s.dropout_probability,
+            clutter_probability: s.clutter_probability,
+        },
+    };
+    Sonar::new(sonar).map_err(|e| {
+        // The field and value as the file has them (degrees, `range`).
+        let (field, value) = match &e {
+            SonarError::Opening { .. } => ("opening_deg", s.opening_deg.to_string()),
+            SonarError::Count { field, value, .. } => (*field, value.to_string()),
+            SonarError::Distance { .. } => ("range", s.range.to_string()),
+            SonarError::Noise { field, value, .. } => {
+                (field.trim_start_matches("noise."), value.to_string())
+            }
+        };
+        let reason = match &e {
+            SonarError::Opening { .. } => "must be in (0, 360] degrees".to_string(),
+            SonarError::Count { max, .. } => format!("must be a whole number from 1 to {max}"),
+            SonarError::Distance { .. } => {
+                format!("must be a positive distance of at most {MAX_RANGE_M} m")
+            }
+            SonarError::Noise { expected, .. } => format!("must be {expected}"),
+        };
+        c.invalid(format!("{section}.{field}"), value, reason)
+    })?;
+    let beams = s.sectors * s.beams_per_sector;
+    if beams > MAX_SONAR_BEAMS {
+        return Err(c.invalid(
+            format!("{section}.beams_per_sector"),
+            format!(
+                "{} (with {} sectors: {beams} beams)",
+                s.beams_per_sector, s.sectors
+            ),
+            format!(
+                "at most {MAX_SONAR_BEAMS} beams in all: a forward-looking sonar has a few \
+                 hundred (the P900-130 has 512), and the perception's work per ping grows \
+                 with the square of the beams"
+            ),
+        ));
+    }
+    Ok(sonar)
+}
 
 /// A section `navigation` (at `section`, as the file names it) validated.
 fn navigation(
@@ -844,6 +901,7 @@ impl Scenario {
             slot: None,
             start: leader_start,
             navigation: Navigation::default(),
+            sonar: SonarConfig::default(),
         }];
         let mut file_index = vec![leader_raw];
         for (i, v) in raw
@@ -890,6 +948,7 @@ impl Scenario {
                 slot: Some(slot),
                 start,
                 navigation: Navigation::default(),
+                sonar: SonarConfig::default(),
             });
             file_index.push(i);
         }
@@ -989,52 +1048,12 @@ impl Scenario {
             ));
         }
 
-        let s = raw.sonar;
-        let sonar = SonarConfig {
-            opening: deg(s.opening_deg),
-            max_range: s.range,
-            sectors: s.sectors,
-            beams_per_sector: s.beams_per_sector,
-            noise: SonarNoise {
-                range_sigma: s.range_sigma,
-                dropout_probability: s.dropout_probability,
-                clutter_probability: s.clutter_probability,
-            },
-        };
-        Sonar::new(sonar).map_err(|e| {
-            // The field and value as the file has them (degrees, `range`).
-            let (field, value) = match &e {
-                SonarError::Opening { .. } => ("opening_deg", s.opening_deg.to_string()),
-                SonarError::Count { field, value, .. } => (*field, value.to_string()),
-                SonarError::Distance { .. } => ("range", s.range.to_string()),
-                SonarError::Noise { field, value, .. } => {
-                    (field.trim_start_matches("noise."), value.to_string())
-                }
+        let sonar = sonar_config(&c, "sonar", &raw.sonar)?;
+        for (v, &i) in vehicles.iter_mut().zip(&file_index) {
+            v.sonar = match &raw.vehicles[i].sonar {
+                Some(own) => sonar_config(&c, &format!("vehicles[{i}].sonar"), own)?,
+                None => sonar,
             };
-            let reason = match &e {
-                SonarError::Opening { .. } => "must be in (0, 360] degrees".to_string(),
-                SonarError::Count { max, .. } => format!("must be a whole number from 1 to {max}"),
-                SonarError::Distance { .. } => {
-                    format!("must be a positive distance of at most {MAX_RANGE_M} m")
-                }
-                SonarError::Noise { expected, .. } => format!("must be {expected}"),
-            };
-            c.invalid(format!("sonar.{field}"), value, reason)
-        })?;
-        let beams = s.sectors * s.beams_per_sector;
-        if beams > MAX_SONAR_BEAMS {
-            return Err(c.invalid(
-                "sonar.beams_per_sector",
-                format!(
-                    "{} (with {} sectors: {beams} beams)",
-                    s.beams_per_sector, s.sectors
-                ),
-                format!(
-                    "at most {MAX_SONAR_BEAMS} beams in all: a forward-looking sonar has a few \
-                     hundred (the P900-130 has 512), and the perception's work per ping grows \
-                     with the square of the beams"
-                ),
-            ));
         }
         let p = raw.perception;
         let perception = PerceptionConfig {

@@ -331,6 +331,10 @@ pub struct RawVehicle {
     /// This vehicle's navigation, in place of the scenario's `navigation`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub navigation: Option<RawNavigation>,
+    /// This vehicle's sonar, in place of the scenario's `sonar` (a whole section: fields left
+    /// out take the section's defaults, not the scenario's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sonar: Option<RawSonar>,
 }
 
 /// A vehicle's navigation: the pose its pilot is given is the true one plus an error made of a

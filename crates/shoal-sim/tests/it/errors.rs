@@ -292,6 +292,14 @@ fn navigation_errors_that_cannot_be_are_refused_with_the_field() {
         }
         other => panic!("{other:?}"),
     }
+    let own_sonar = GOOD.replace(
+        "start: Some((0.0, 0.0, 0.0))",
+        "start: Some((0.0, 0.0, 0.0)), sonar: Some((sectors: 0))",
+    );
+    match Scenario::from_ron(&own_sonar, "bad.ron") {
+        Err(ScenarioError::Invalid { field, .. }) => assert_eq!(field, "vehicles[0].sonar.sectors"),
+        other => panic!("{other:?}"),
+    }
     let fine = GOOD.replace(
         "start: Some((0.0, 0.0, 0.0))",
         "start: Some((0.0, 0.0, 0.0)), navigation: Some((heading_bias_deg: 3.0))",

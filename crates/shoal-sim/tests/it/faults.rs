@@ -1,5 +1,6 @@
-//! Scheduled faults: each strikes when and where the file says, and the proposed method's
-//! group goes on without what it lost.
+//! Scheduled faults and per-vehicle sensing: each fault strikes when and where the file says,
+//! and the proposed method's group goes on without what it lost; a vehicle's own navigation and
+//! sonar are the ones it senses with.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -357,4 +358,62 @@ fn a_navigation_error_moves_the_pose_a_pilot_is_told_and_what_its_sonar_shows() 
         "{mean_square} over {}",
         squares.len()
     );
+}
+
+/// Notes the range of its sonar and whether it saw anything, at every decision.
+struct Ranger {
+    saw: Rc<RefCell<Vec<(f64, bool)>>>,
+}
+
+impl Pilot for Ranger {
+    fn decide(&mut self, observation: &Observation<'_>, _: &mut Vec<Message>) -> Decision {
+        self.saw
+            .borrow_mut()
+            .push((observation.scan.max_range, observation.scan.sees_anything()));
+        Decision {
+            command: Command {
+                speed: 0.0,
+                heading: 0.0,
+            },
+            behavior: BehaviorKind::Hold,
+            status: PilotStatus::Underway,
+            formation: None,
+        }
+    }
+}
+
+/// A vehicle with its own sonar pings with it: a short-ranged one misses the cylinder that the
+/// others, with the scenario's sonar, see 40 m ahead.
+#[test]
+fn a_vehicle_with_its_own_sonar_senses_with_it() {
+    let text = r#"(
+        name: "t",
+        duration_s: 5.0,
+        vehicles: [
+            (role: Leader, start: Some((0.0, 0.0, 0.0))),
+            (role: Follower, start: Some((0.0, 100.0, 0.0)), sonar: Some((range: 25.0))),
+            (role: Follower, start: Some((0.0, -100.0, 0.0))),
+        ],
+        formation: Inline(spacing: 15.0, followers: 2),
+        narrow_formation: Inline(spacing: 15.0, followers: 2),
+        goal: (500.0, 0.0),
+        world: (obstacles: [
+            Circle(center: (45.0, 0.0), radius: 4.0),
+            Circle(center: (45.0, 100.0), radius: 4.0),
+            Circle(center: (45.0, -100.0), radius: 4.0),
+        ]),
+    )"#;
+    let scenario = Scenario::from_ron(text, "t.ron").unwrap();
+    assert_eq!(scenario.vehicles[1].sonar.max_range, 25.0);
+    assert_eq!(scenario.vehicles[2].sonar, scenario.sonar);
+    let notes: Vec<_> = (0..3).map(|_| Rc::new(RefCell::new(Vec::new()))).collect();
+    let pilots: Vec<Box<dyn Pilot>> = notes
+        .iter()
+        .map(|saw| Box::new(Ranger { saw: saw.clone() }) as Box<dyn Pilot>)
+        .collect();
+    Simulation::new(&scenario, pilots).unwrap().run(&mut ());
+    let seen = |k: usize| notes[k].borrow()[3];
+    assert_eq!(seen(0), (scenario.sonar.max_range, true));
+    assert_eq!(seen(1), (25.0, false));
+    assert_eq!(seen(2), (scenario.sonar.max_range, true));
 }
