@@ -62,6 +62,9 @@ pub(crate) fn mutants(root: &Path, args: &[String]) -> Result<(), String> {
     let mut failed = Vec::new();
     for package in packages {
         let output = root.join("target").join("mutants").join(package);
+        // cargo-mutants creates `mutants.out` inside the folder, not the folder's parents.
+        std::fs::create_dir_all(&output)
+            .map_err(|e| format!("mutants: cannot create {}: {e}", output.display()))?;
         let output = output.to_string_lossy();
         let args = [
             "mutants",
