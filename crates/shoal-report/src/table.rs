@@ -101,7 +101,7 @@ pub fn summary_table(metrics: &Metrics) -> String {
     } else {
         format!("{}: {}", metrics.outcome, metrics.outcome_detail)
     };
-    let facts: [(&str, String); 11] = [
+    let mut facts: Vec<(&str, String)> = vec![
         ("outcome", outcome),
         ("collisions", metrics.collisions.to_string()),
         ("sim time", with_unit(fixed(metrics.sim_time_s, 1), "s")),
@@ -120,6 +120,31 @@ pub fn summary_table(metrics: &Metrics) -> String {
         ("formation switches", switches),
         ("seed", metrics.seed.to_string()),
     ];
+    // What went wrong on purpose, and who led after.
+    if !metrics.faults.is_empty() {
+        let faults: Vec<String> = metrics
+            .faults
+            .iter()
+            .map(|f| {
+                let who = f
+                    .vehicle
+                    .map_or("every vehicle".to_string(), |v| format!("vehicle {v}"));
+                match f.to_s {
+                    Some(to) => format!("{} of {who} {:.1}-{to:.1} s", f.kind, f.from_s),
+                    None => format!("{} of {who} at {:.1} s", f.kind, f.from_s),
+                }
+            })
+            .collect();
+        facts.push(("faults", faults.join(", ")));
+    }
+    if !metrics.leader_changes.is_empty() {
+        let changes: Vec<String> = metrics
+            .leader_changes
+            .iter()
+            .map(|c| format!("vehicle {} from {:.1} s", c.vehicle, c.t))
+            .collect();
+        facts.push(("leader", changes.join(", ")));
+    }
     let mut out = format!("{} — {}\n", metrics.scenario, metrics.algorithm);
     let key_w = facts.iter().map(|(k, _)| k.len()).max().unwrap_or(0);
     for (key, value) in &facts {

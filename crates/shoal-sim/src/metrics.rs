@@ -109,7 +109,7 @@ pub struct Metrics {
     pub max_inter_vehicle_distance_m: Option<f64>,
     /// Mean formation deviation over the run, m.
     pub mean_formation_deviation_m: Option<f64>,
-    /// Formation deviation at the end, m.
+    /// Formation deviation at the end, m (null when it is not computed there).
     pub final_formation_deviation_m: Option<f64>,
     /// Largest formation deviation, m.
     pub peak_formation_deviation_m: Option<f64>,

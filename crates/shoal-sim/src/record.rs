@@ -391,6 +391,9 @@ impl Observer for Recorder<'_> {
                     r.recovery_times_s = self.recovery.recovery_times().to_vec();
                 }
                 r.recovery_pending = self.recovery.pending().is_some();
+            } else {
+                // No δ at the end (a follower leads): no final figure from before.
+                r.final_delta_m = None;
             }
             if self.keep != Keep::None || self.sink.is_some() {
                 self.emit(

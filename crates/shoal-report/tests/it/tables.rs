@@ -151,3 +151,46 @@ fn summary_shows_nulls_as_dashes() {
     let leader = line("0  leader");
     assert!(leader.contains('—'), "{leader}");
 }
+
+/// A run with faults says which, and who led after a takeover; one without says nothing of
+/// either.
+#[test]
+fn the_summary_names_the_faults_and_the_leader_changes() {
+    let plain = summary_table(&group().metrics);
+    let keyed = |text: &str, key: &str| {
+        text.lines()
+            .any(|l| l.trim_start().starts_with(&format!("{key}  ")))
+    };
+    assert!(
+        !keyed(&plain, "faults") && !keyed(&plain, "leader"),
+        "{plain}"
+    );
+    let mut m = group().metrics.clone();
+    m.faults = vec![
+        shoal_sim::metrics::FaultRecord {
+            kind: "vehicle_lost".to_string(),
+            vehicle: Some(0),
+            from_s: 12.0,
+            to_s: None,
+        },
+        shoal_sim::metrics::FaultRecord {
+            kind: "comms_blackout".to_string(),
+            vehicle: None,
+            from_s: 3.0,
+            to_s: Some(9.5),
+        },
+    ];
+    m.leader_changes = vec![shoal_sim::metrics::LeaderRecord {
+        t: 73.25,
+        vehicle: 1,
+    }];
+    let text = summary_table(&m);
+    assert!(
+        text.contains(
+            "vehicle_lost of vehicle 0 at 12.0 s, comms_blackout of every vehicle 3.0-9.5 s"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("vehicle 1 from 73.2 s"), "{text}");
+    assert!(keyed(&text, "faults") && keyed(&text, "leader"), "{text}");
+}

@@ -94,6 +94,8 @@ fn the_lowest_id_follower_takes_the_lead_from_a_lost_leader() {
         );
         // δ describes the original group only.
         assert!(last.delta.is_none(), "{how}");
+        assert!(metrics.final_formation_deviation_m.is_none(), "{how}");
+        assert!(metrics.mean_formation_deviation_m.is_some(), "{how}");
         assert_eq!(metrics.leader_changes.len(), 1);
     }
 }
