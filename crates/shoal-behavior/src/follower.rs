@@ -13,7 +13,8 @@ use shoal_planner::{LocalPlanner, SectorPlanner, SectorTerms};
 use crate::config::{BehaviorError, BehaviorParams};
 use crate::leader::LeaderPilot;
 use crate::message::{
-    LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId, extrapolate,
+    FRESH_REPORT_S, LeaderBroadcast, MemberState, Message, MessageBody, Roster, VehicleId,
+    extrapolate,
 };
 use crate::separation::{Neighbour, TurnCheck, any_within, keep_apart, stop_short};
 use crate::steering::{SideMemory, Steer, SteerRequest, guarded, halted_if_blind, steer};
@@ -393,17 +394,20 @@ impl<P: LocalPlanner> FollowerPilot<P> {
         let now = observation.time_s;
         let pose = observation.pose;
         self.neighbours.clear();
-        if let Some((sent, b)) = &self.leader {
-            self.neighbours.push(Neighbour::moving(
-                &extrapolate(&b.track_pose(), b.speed, now - sent),
-                b.speed,
-            ));
+        self.others.clear();
+        // A leader silent for `lost_link_s` is presumed lost, like anyone else.
+        if let Some((sent, b)) = &self.leader
+            && now - sent <= self.params.lost_link_s
+        {
+            let at = extrapolate(&b.track_pose(), b.speed, now - sent);
+            self.neighbours.push(Neighbour::moving(&at, b.speed));
+            if now - sent <= FRESH_REPORT_S {
+                self.others.push(at.position);
+            }
         }
         self.roster
             .neighbours(now, self.setup.id, &mut self.neighbours);
-        self.others.clear();
-        self.others
-            .extend(self.neighbours.iter().map(|n| n.position));
+        self.roster.positions(now, self.setup.id, &mut self.others);
         let max_range = observation.scan.max_range.max(1.0);
         self.view.update(
             observation.scan,
@@ -611,9 +615,12 @@ impl<P: LocalPlanner> FollowerPilot<P> {
             .push(Neighbour::moving(&leader_now, leader_speed));
         self.roster
             .neighbours(now, self.setup.id, &mut self.neighbours);
+        // The vehicles whose returns are masked: those a fresh report places.
         self.others.clear();
-        self.others
-            .extend(self.neighbours.iter().map(|n| n.position));
+        if now - sent_at <= FRESH_REPORT_S {
+            self.others.push(leader_now.position);
+        }
+        self.roster.positions(now, self.setup.id, &mut self.others);
         let max_range = observation.scan.max_range.max(1.0);
         let half_width = self.params.corridor_half_width();
         self.view.update(

@@ -25,7 +25,9 @@ mod view;
 pub use config::{BehaviorError, BehaviorParams};
 pub use follower::{FollowerPilot, FollowerSetup};
 pub use leader::{LeaderPilot, LeaderSetup, most_open};
-pub use message::{LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate};
+pub use message::{
+    FRESH_REPORT_S, LeaderBroadcast, MemberState, Message, MessageBody, VehicleId, extrapolate,
+};
 pub use separation::{
     Neighbour, SeparationLimits, TurnCheck, keep_apart, predicted_violation, stop_short,
     track_clear,

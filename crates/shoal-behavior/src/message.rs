@@ -70,8 +70,14 @@ impl LeaderBroadcast {
     }
 }
 
+/// How old a report may be and still say where a vehicle is, s: dead reckoning is carried no
+/// further ([`extrapolate`]), and an older report no longer masks the sonar's returns near it
+/// (the vehicle may be anywhere near; its returns are better seen as an obstacle).
+pub const FRESH_REPORT_S: f64 = 10.0;
+
 /// Where a vehicle that reported `pose` and `speed` `age_s` seconds ago is now, by dead
-/// reckoning along its heading (capped at 10 s, beyond which the report is too old to push).
+/// reckoning along its heading (capped at [`FRESH_REPORT_S`], beyond which the report is too
+/// old to push).
 pub fn extrapolate(pose: &Pose, speed: f64, age_s: f64) -> Pose {
     extrapolate_along(pose, shoal_geom::heading_vector(pose.heading), speed, age_s)
 }
@@ -79,7 +85,7 @@ pub fn extrapolate(pose: &Pose, speed: f64, age_s: f64) -> Pose {
 /// [`extrapolate`] with the heading's unit vector `along` already known.
 fn extrapolate_along(pose: &Pose, along: DVec2, speed: f64, age_s: f64) -> Pose {
     let age = if age_s.is_finite() {
-        age_s.clamp(0.0, 10.0)
+        age_s.clamp(0.0, FRESH_REPORT_S)
     } else {
         0.0
     };
@@ -188,11 +194,12 @@ impl Roster {
         }
     }
 
-    /// Everyone's dead-reckoned position at `now_s`, except `me`, into `out`.
+    /// The dead-reckoned position at `now_s` of everyone but `me` whose report is fresh
+    /// ([`FRESH_REPORT_S`]), into `out`: the vehicles whose returns are masked from the sonar.
     pub(crate) fn positions(&self, now_s: f64, me: VehicleId, out: &mut Vec<shoal_geom::DVec2>) {
         out.extend(
             self.heard(now_s)
-                .filter(|(id, _)| *id != me)
+                .filter(|(id, r)| *id != me && now_s - r.sent_at_s <= FRESH_REPORT_S)
                 .map(|(_, r)| r.at(now_s).position),
         );
     }
@@ -231,6 +238,29 @@ mod tests {
             pose: Pose::new(shoal_geom::DVec2::new(x, 0.0), 0.0),
             speed: 0.0,
         }
+    }
+
+    /// A vehicle silent for `forget_after_s` is left out of every answer (presumed lost); one
+    /// silent for longer than a fresh report is kept apart from but no longer masked.
+    #[test]
+    fn the_roster_forgets_the_silent_and_masks_only_the_fresh() {
+        let mut roster = Roster::forgetting_after(60.0);
+        roster.absorb(1, 0.0, state(1.0));
+        roster.absorb(2, 30.0, state(2.0));
+        let count = |roster: &Roster, now: f64| {
+            let (mut positions, mut neighbours) = (Vec::new(), Vec::new());
+            roster.positions(now, 9, &mut positions);
+            roster.neighbours(now, 9, &mut neighbours);
+            (positions.len(), neighbours.len(), roster.members(now).count())
+        };
+        assert_eq!(count(&roster, 5.0), (2, 2, 2));
+        assert_eq!(count(&roster, 35.0), (1, 2, 2));
+        assert_eq!(count(&roster, 60.0), (0, 2, 2));
+        assert_eq!(count(&roster, 60.5), (0, 1, 1));
+        assert_eq!(count(&roster, 91.0), (0, 0, 0));
+        // Heard again, counted again.
+        roster.absorb(1, 95.0, state(1.0));
+        assert_eq!(count(&roster, 96.0), (1, 1, 1));
     }
 
     proptest! {

@@ -5,8 +5,8 @@
 use shoal_behavior::formation::Formation;
 use shoal_behavior::testing::{ScriptedLeader, ScriptedScan, p};
 use shoal_behavior::{
-    BehaviorKind, FollowerPilot, LeaderPilot, LeaderSetup, Message, MessageBody, Observation,
-    Pilot, PilotStatus,
+    BehaviorKind, FRESH_REPORT_S, FollowerPilot, LeaderPilot, LeaderSetup, Message, MessageBody,
+    Observation, Pilot, PilotStatus,
 };
 use shoal_geom::{DVec2, Pose};
 
@@ -160,7 +160,7 @@ fn a_follower_whose_leader_fell_silent_follows_the_one_that_took_the_lead() {
 }
 
 #[test]
-fn a_leader_leaves_a_follower_silent_for_lost_link_s_out_of_the_vehicles_it_knows() {
+fn a_leader_masks_a_follower_only_while_its_report_is_fresh() {
     let lost_link_s = params().lost_link_s;
     let mut leader = crate::leader_to(GOAL);
     let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
@@ -183,8 +183,29 @@ fn a_leader_leaves_a_follower_silent_for_lost_link_s_out_of_the_vehicles_it_know
         );
         known.push((t, leader.known_vehicles().len()));
     }
+    // Masked from the sonar only while a fresh report places it; kept apart from (and so
+    // counted) until presumed lost.
     for (t, n) in known {
-        assert_eq!(n, usize::from(t <= 5.0 + lost_link_s), "{t} s");
+        assert_eq!(n, usize::from(t <= 5.0 + FRESH_REPORT_S), "{t} s");
+    }
+    assert!(FRESH_REPORT_S < lost_link_s);
+}
+
+#[test]
+fn a_follower_masks_only_the_vehicles_a_fresh_report_places() {
+    let mut second = follower_in_slot(2, 1).with_mission_goal(GOAL);
+    let leader = ScriptedLeader::new(Pose::new(p(100.0, 0.0), 0.0), 1.5, triangle());
+    let mut sonar = ScriptedScan::open_water(SONAR_RANGE, SECTORS);
+    for k in 0..=40 {
+        let t = k as f64;
+        let mut inbox = vec![leader.broadcast(t)];
+        if t <= 5.0 {
+            inbox.push(member(1, t, Pose::new(p(60.0, 20.0), 0.0), 0.0));
+        }
+        let pose = Pose::new(p(60.0 + 1.5 * t, -20.0), 0.0);
+        tick(&mut second, &mut sonar, t, pose, 1.5, &[], &inbox);
+        let expected = 1 + usize::from(t <= 5.0 + FRESH_REPORT_S);
+        assert_eq!(second.known_vehicles().len(), expected, "{t} s");
     }
 }
 

@@ -27,16 +27,18 @@ fn too_close_already_means_moving_away_only() {
     assert_eq!(corridor_range(DVec2::ZERO, 0.0, 11.0, 60.0, &points), 60.0);
 }
 
-/// Every sector's range from [`corridor_ranges`] equals [`corridor_range`] along the sector's
-/// heading, to the bit (60 m range).
+/// [`corridor_ranges`] gives one range per sector, each equal to [`corridor_range`] along the
+/// sector's heading, to the bit (60 m range).
 fn same_as_single_headings(
     layout: &SectorLayout,
     pose: &Pose,
     width: f64,
     points: &[DVec2],
 ) -> Result<(), TestCaseError> {
-    let mut out = Vec::new();
+    // Whatever `out` held before, it holds one range per sector after.
+    let mut out = vec![-1.0; 3];
     corridor_ranges(layout, pose, width, 60.0, points, &mut out);
+    prop_assert_eq!(out.len(), layout.count());
     for (i, &r) in out.iter().enumerate() {
         let h = pose.heading + layout.sector_bearing(i);
         let single = corridor_range(pose.position, h, width, 60.0, points);
