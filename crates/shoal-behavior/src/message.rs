@@ -251,7 +251,11 @@ mod tests {
             let (mut positions, mut neighbours) = (Vec::new(), Vec::new());
             roster.positions(now, 9, &mut positions);
             roster.neighbours(now, 9, &mut neighbours);
-            (positions.len(), neighbours.len(), roster.members(now).count())
+            (
+                positions.len(),
+                neighbours.len(),
+                roster.members(now).count(),
+            )
         };
         assert_eq!(count(&roster, 5.0), (2, 2, 2));
         assert_eq!(count(&roster, 35.0), (1, 2, 2));

@@ -520,3 +520,28 @@ fn the_kubernetes_example_runs_one_shard_per_index() {
     assert!(o.contains("8 runs summarised"), "{o}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// Every sweep file shipped in scenarios/sweeps/ reads, validates and plans with the built-in
+/// algorithms (each cell validated, each algorithm built), so none is broken by a change of the
+/// format.
+#[test]
+fn every_bundled_sweep_file_plans() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
+    let mut planned = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "ron") {
+            continue;
+        }
+        let raw = shoal_sweep::RawSweep::load(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let sweep = raw
+            .validate(&path.display().to_string(), &dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let plan = shoal_sweep::Plan::new(sweep, &shoal_cli::Builtin)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(!plan.runs.is_empty(), "{}", path.display());
+        planned += 1;
+    }
+    assert!(planned >= 5, "{planned} sweep files");
+}
