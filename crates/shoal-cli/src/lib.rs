@@ -108,8 +108,8 @@ pub(crate) struct ScenarioFlags {
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub(crate) set: Vec<String>,
     /// The run's seed (replaces the file's `seed`). It drives every random draw of a run: sonar
-    /// noise, dropout and clutter, comms loss, a Gauss-Markov current, RRT's sampler, and a
-    /// generated world whose `seed_from_run` is true. A scenario with none of these gives the
+    /// noise, dropout and clutter, comms loss and jitter, navigation error, a Gauss-Markov
+    /// current, RRT's sampler, and a generated world whose `seed_from_run` is true. A scenario with none of these gives the
     /// same run for every seed.
     #[arg(long)]
     pub(crate) seed: Option<u64>,

@@ -696,13 +696,24 @@ impl Scenario {
     /// What the run's seed drives in this scenario (empty when nothing draws from it: then
     /// `--seed` changes nothing, unless the algorithm itself is randomised, like RRT).
     pub fn seeded_parts(&self) -> Vec<&'static str> {
-        let n = self.sonar.noise;
+        let noisy = |n: SonarNoise| {
+            n.range_sigma > 0.0 || n.dropout_probability > 0.0 || n.clutter_probability > 0.0
+        };
         let mut parts = Vec::new();
-        if n.range_sigma > 0.0 || n.dropout_probability > 0.0 || n.clutter_probability > 0.0 {
+        if noisy(self.sonar.noise) || self.vehicles.iter().any(|v| noisy(v.sonar.noise)) {
             parts.push("sonar noise");
         }
         if self.comms.loss_probability > 0.0 && self.vehicles.len() > 1 {
             parts.push("comms loss");
+        }
+        if self.comms.jitter_s > 0.0 && self.vehicles.len() > 1 {
+            parts.push("comms jitter");
+        }
+        if self.vehicles.iter().any(|v| {
+            let n = v.navigation;
+            n.position_sigma > 0.0 || n.drift > 0.0 || n.heading_sigma > 0.0
+        }) {
+            parts.push("navigation error");
         }
         if matches!(self.raw.current, RawCurrent::GaussMarkov { .. }) {
             parts.push("the current's variation");

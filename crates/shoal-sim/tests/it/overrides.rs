@@ -249,6 +249,14 @@ fn a_field_may_take_its_seed_from_the_run() {
     assert_eq!(centres(&a), centres(&a2));
     assert!(a.seeded_parts().contains(&"world.field"));
     assert!(Scenario::load(&path).unwrap().seeded_parts().is_empty());
+    // A navigation error is drawn from the seed too; a constant compass error is not.
+    let with = |o: &str| {
+        Scenario::load_with(&path, &[o.parse().unwrap()])
+            .unwrap()
+            .seeded_parts()
+    };
+    assert!(with("navigation.heading_sigma_deg=1.0").contains(&"navigation error"));
+    assert!(with("navigation.heading_bias_deg=1.0").is_empty());
     // Both a seed and seed_from_run is refused.
     let o = [
         field.parse().unwrap(),
