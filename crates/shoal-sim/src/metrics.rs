@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use crate::record::{BEHAVIORS, Recording};
 use crate::scenario::Scenario;
+use crate::scenario::faults::{Fault, Loss};
 use crate::sim::{Contact, Outcome};
 
 /// A formation change, as written to JSON.
@@ -64,6 +65,12 @@ pub struct FaultRecord {
     pub from_s: f64,
     /// When it ended, s (null: it lasted).
     pub to_s: Option<f64>,
+    /// A lost vehicle's fate: `stops` or `disappears` (left out for other faults).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub how: Option<String>,
+    /// A stuck rudder's angle, degrees (left out for other faults).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub angle_deg: Option<f64>,
 }
 
 /// A change of the vehicle leading the group, as written to JSON.
@@ -347,6 +354,20 @@ impl Metrics {
                     vehicle: f.vehicle(),
                     from_s: f.start_s(),
                     to_s: f.end_s(),
+                    how: match f {
+                        Fault::VehicleLost { how, .. } => Some(
+                            match how {
+                                Loss::Stops => "stops",
+                                Loss::Disappears => "disappears",
+                            }
+                            .to_string(),
+                        ),
+                        _ => None,
+                    },
+                    angle_deg: match f {
+                        Fault::RudderStuck { angle, .. } => Some(angle.to_degrees()),
+                        _ => None,
+                    },
                 })
                 .collect(),
             leader_changes: recording

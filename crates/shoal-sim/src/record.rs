@@ -337,15 +337,32 @@ impl Observer for Recorder<'_> {
                 track.arrived_at_s = Some(tick.time_s);
             }
         }
+        // The nearest two among every hull in the water (a stopped lost vehicle can be run
+        // into); the farthest two among the group still under way (not the wreck left behind).
         self.positions.clear();
         self.positions.extend(
             tick.vehicles
                 .iter()
-                .filter(|v| !v.lost)
+                .filter(|v| !v.gone)
                 .map(|v| v.pose.position),
         );
-        if let Some((near, far)) = spacing_extremes(&mut self.positions, &mut self.scratch) {
+        let extremes = spacing_extremes(&mut self.positions, &mut self.scratch);
+        let far = if tick.vehicles.iter().any(|v| v.lost) {
+            self.positions.clear();
+            self.positions.extend(
+                tick.vehicles
+                    .iter()
+                    .filter(|v| !v.lost)
+                    .map(|v| v.pose.position),
+            );
+            spacing_extremes(&mut self.positions, &mut self.scratch).map(|(_, far)| far)
+        } else {
+            extremes.map(|(_, far)| far)
+        };
+        if let Some((near, _)) = extremes {
             r.min_inter_vehicle_m = Some(r.min_inter_vehicle_m.map_or(near, |m| m.min(near)));
+        }
+        if let Some(far) = far {
             r.max_inter_vehicle_m = Some(r.max_inter_vehicle_m.map_or(far, |m| m.max(far)));
         }
         if tick.leader != self.leader {
@@ -386,7 +403,10 @@ impl Observer for Recorder<'_> {
                 self.delta_count += 1;
                 r.mean_delta_m = Some(self.delta_sum / self.delta_count as f64);
                 r.final_delta_m = Some(d);
-                let avoiding = tick.vehicles.iter().any(|v| v.behavior.is_avoiding());
+                let avoiding = tick
+                    .vehicles
+                    .iter()
+                    .any(|v| !v.lost && v.behavior.is_avoiding());
                 if let Ok(Some(_)) = self.recovery.update(tick.time_s, avoiding, d) {
                     r.recovery_times_s = self.recovery.recovery_times().to_vec();
                 }
@@ -525,8 +545,8 @@ pub(crate) fn spacing_extremes_by_pairs(points: &[DVec2]) -> Option<(f64, f64)> 
 
 /// The formation deviation δ of `vehicles` against the shape of `formation` (the scenario's
 /// shape of that kind), through the `positions` buffer, over the pairs of vehicles not lost;
-/// `None` for a lone vehicle, and once another than the scenario's leader leads (`leader`): the
-/// shape's distances are those of the original group.
+/// `None` for a lone vehicle (or one left), and once another than the scenario's leader leads
+/// (`leader`): the shape's distances are those of the original group.
 fn formation_deviation(
     positions: &mut Vec<DVec2>,
     scenario: &Scenario,
@@ -534,7 +554,7 @@ fn formation_deviation(
     leader: usize,
     formation: Option<FormationKind>,
 ) -> Option<f64> {
-    if vehicles.len() < 2 || leader != scenario.leader().id {
+    if vehicles.iter().filter(|v| !v.lost).count() < 2 || leader != scenario.leader().id {
         return None;
     }
     positions.clear();

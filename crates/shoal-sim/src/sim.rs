@@ -203,6 +203,9 @@ pub struct VehicleSample {
     /// Whether it has been lost (a scheduled fault): it decides and drives no more, and no
     /// longer counts toward the group's arrival.
     pub lost: bool,
+    /// Whether it has left the water (lost, and gone): its pose stays where it left, nothing
+    /// senses or touches it.
+    pub gone: bool,
 }
 
 /// What an observer sees after each dynamics step (and once at t = 0).
@@ -277,6 +280,8 @@ struct Agent {
     near: NearCache,
     /// Whether, and how, it was lost (a scheduled fault).
     lost: Option<Loss>,
+    /// Where it left the water, if it did (its samples stay there).
+    left_at: Option<Pose>,
     /// The angle its rudder is stuck at, rad (a scheduled fault).
     rudder_stuck: Option<f64>,
     /// Its propeller has stopped (a scheduled fault).
@@ -406,6 +411,7 @@ impl<'s> Simulation<'s> {
                 trapped_since_s: None,
                 near: NearCache::default(),
                 lost: None,
+                left_at: None,
                 rudder_stuck: None,
                 thrust_lost: false,
                 led_at_s: f64::NEG_INFINITY,
@@ -559,10 +565,15 @@ impl<'s> Simulation<'s> {
     /// Applies the losses and actuator faults due by `t`.
     fn strike(&mut self, t: f64) {
         while let Some(fault) = self.onsets.get(self.struck).filter(|f| f.start_s() <= t) {
-            let agent = self.agents.get_mut(fault.vehicle().unwrap_or(usize::MAX));
+            let id = fault.vehicle().unwrap_or(usize::MAX);
+            let pose = (id < self.agents.len()).then(|| self.fleet.get(id).pose());
+            let agent = self.agents.get_mut(id);
             match (*fault, agent) {
-                (Fault::VehicleLost { how, .. }, Some(agent)) => {
-                    agent.lost.get_or_insert(how);
+                (Fault::VehicleLost { how, .. }, Some(agent)) if agent.lost.is_none() => {
+                    agent.lost = Some(how);
+                    if how == Loss::Disappears {
+                        agent.left_at = pose;
+                    }
                     agent.trapped_since_s = None;
                 }
                 (Fault::RudderStuck { angle, .. }, Some(agent)) => agent.rudder_stuck = Some(angle),
@@ -681,7 +692,9 @@ impl<'s> Simulation<'s> {
                     body: shoal_behavior::MessageBody::Leader(_),
                     ..
                 })
-            ) {
+            ) && !self.link_down[id]
+            {
+                // A broadcast into a dead link leads nobody.
                 agent.led_at_s = t;
             }
             self.comms.send(
@@ -767,11 +780,15 @@ impl<'s> Simulation<'s> {
                 - self.hull_radius;
             self.hulls.push(hull);
             self.nearest.push(nearest);
+            let (pose, nu) = match agent.left_at {
+                Some(pose) => (pose, BodyVelocity::default()),
+                None => (state.pose, state.nu),
+            };
             self.samples.push(VehicleSample {
                 id: spec.id,
                 role: spec.role,
-                pose: state.pose,
-                nu: state.nu,
+                pose,
+                nu,
                 behavior: agent.decision.behavior,
                 status: agent.decision.status,
                 formation: agent.decision.formation,
@@ -779,6 +796,7 @@ impl<'s> Simulation<'s> {
                 clearance_m: clearance.min(range),
                 decide_ns: agent.decide_ns,
                 lost: agent.lost.is_some(),
+                gone: agent.left_at.is_some(),
             });
         }
         observer.on_tick(&Tick {
@@ -1085,6 +1103,7 @@ mod tests {
             clearance_m: 10.0,
             decide_ns: 0,
             lost: false,
+            gone: false,
         };
         assert_eq!(diverged(&sample(1.5, 100.0)), None);
         assert_eq!(diverged(&sample(f64::NAN, 100.0)).map(|d| d.0), Some("u"));

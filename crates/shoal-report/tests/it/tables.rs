@@ -172,12 +172,16 @@ fn the_summary_names_the_faults_and_the_leader_changes() {
             vehicle: Some(0),
             from_s: 12.0,
             to_s: None,
+            how: Some("stops".to_string()),
+            angle_deg: None,
         },
         shoal_sim::metrics::FaultRecord {
             kind: "comms_blackout".to_string(),
             vehicle: None,
             from_s: 3.0,
             to_s: Some(9.5),
+            how: None,
+            angle_deg: None,
         },
     ];
     m.leader_changes = vec![shoal_sim::metrics::LeaderRecord {

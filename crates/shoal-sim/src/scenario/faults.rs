@@ -142,11 +142,15 @@ pub(super) fn validate(
                 Err(c.invalid(
                     field("vehicle"),
                     v,
-                    format!(
-                        "must be a vehicle's id: 0 (the leader) to {} (the followers in the \
-                         order listed)",
-                        vehicles - 1
-                    ),
+                    if vehicles == 1 {
+                        "must be 0, the id of the scenario's one vehicle".to_string()
+                    } else {
+                        format!(
+                            "must be a vehicle's id: 0 (the leader) to {} (the followers in the \
+                             order listed)",
+                            vehicles - 1
+                        )
+                    },
                 ))
             }
         };

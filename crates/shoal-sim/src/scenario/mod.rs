@@ -1177,8 +1177,9 @@ impl Scenario {
                             "comms.burst_length",
                             compact(length),
                             format!(
-                                "must be at least {} messages (1, and p / (1 - p) for \
-                                 loss_probability p = {}) and at most {MAX_BURST_LENGTH:e}",
+                                "must be a mean burst of {} to {MAX_BURST_LENGTH:e} messages \
+                                 (at least one, and at least p / (1 - p) with loss_probability \
+                                 p = {}, so that bursts can be that rare)",
                                 compact(shortest),
                                 compact(p)
                             ),

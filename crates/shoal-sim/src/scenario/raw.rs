@@ -164,11 +164,12 @@ pub enum RawFault {
 /// What becomes of a lost vehicle.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize, JsonSchema)]
 pub enum RawLoss {
-    /// It stops where it is (propeller and rudder at rest) and stays in the water: the others'
-    /// sonars still see it and it can still be run into.
+    /// Its propeller and rudder come to rest: it coasts to a stop (a few metres) and stays in
+    /// the water, where the others' sonars still see it and it can still be run into.
     #[default]
     Stops,
-    /// It leaves the water at once (surfaced, recovered): nobody senses or touches it again.
+    /// It leaves the water at once (surfaced, recovered): nobody senses or touches it again,
+    /// and its recorded pose stays where it left.
     Disappears,
 }
 
@@ -652,10 +653,12 @@ pub struct RawComms {
     /// uniform draw up to this, and never arrives before the one sent before it (the link
     /// stays first in, first out). Left out of the canonical text at 0.
     #[serde(skip_serializing_if = "is_zero")]
+    #[schemars(extend("default" = 0.0))]
     pub jitter_s: f64,
     /// Losses come in bursts of this many messages on average, per sender and recipient (a
-    /// two-state Gilbert-Elliott channel whose long-run loss is `loss_probability`); `None`:
-    /// each message is lost on its own. Left out of the canonical text when `None`.
+    /// two-state Gilbert-Elliott channel whose long-run loss is `loss_probability`; at least 1
+    /// and `p / (1 - p)`); `None`: each message is lost on its own. Left out of the canonical
+    /// text when `None`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub burst_length: Option<f64>,
 }

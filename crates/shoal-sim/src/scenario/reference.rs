@@ -119,6 +119,9 @@ fn write_fields(out: &mut String, node: &Value) {
                 None if schema.get("type").and_then(Value::as_str) == Some("array") => {
                     "`[]`".to_string()
                 }
+                // A section left out of the canonical text at its default: the defaults of
+                // its own fields.
+                None if is_struct_ref(schema) => "see its section".to_string(),
                 None => "`None`".to_string(),
             }
         };

@@ -419,3 +419,73 @@ fn a_vehicle_with_its_own_sonar_senses_with_it() {
     assert_eq!(seen(1), (25.0, false));
     assert_eq!(seen(2), (scenario.sonar.max_range, true));
 }
+
+/// A leader whose link is down is heard by nobody: the lowest follower leads while it lasts and
+/// gives the lead back when the leader is heard again, and the recording says so; δ, which
+/// describes the original group, is not computed meanwhile.
+#[test]
+fn a_leader_out_of_touch_is_replaced_while_it_lasts_and_the_recording_says_so() {
+    let (scenario, recording, metrics) = run_bundled_with(
+        "formation-simple",
+        &["faults=[CommsBlackout(vehicle: Some(0), from_s: 100.0, to_s: 250.0)]"],
+    );
+    assert_eq!(metrics.outcome, "reached", "{}", metrics.outcome_detail);
+    let lost_link_s = scenario.behavior.lost_link_s;
+    let [(took, 1), (back, 0)] = recording.leaders[..] else {
+        panic!("{:?}", recording.leaders)
+    };
+    assert!(
+        (99.0 + lost_link_s..103.0 + lost_link_s).contains(&took),
+        "{took}"
+    );
+    assert!((250.0..253.0).contains(&back), "{back}");
+    for frame in &recording.frames {
+        let t = frame.time_s;
+        if t > took && t < back {
+            assert!(frame.delta.is_none(), "{t} s");
+        } else if t < took - 1.0 || t > back + 1.0 {
+            assert!(frame.delta.is_some(), "{t} s");
+        }
+    }
+}
+
+/// With one vehicle left there is no pair to measure δ over; a vehicle gone from the water
+/// stays where it left in the recording, while one that stopped is still a hull to keep
+/// clear of.
+#[test]
+fn what_the_recording_says_of_the_lost() {
+    let (_, recording, metrics) = run_bundled_with(
+        "formation-simple",
+        &["faults=[VehicleLost(vehicle: 0, at_s: 100.0), \
+           VehicleLost(vehicle: 1, at_s: 120.0, how: Disappears)]"],
+    );
+    assert_eq!(metrics.outcome, "reached", "{}", metrics.outcome_detail);
+    assert!(
+        recording
+            .frames
+            .iter()
+            .filter(|f| f.time_s > 121.0)
+            .all(|f| f.delta.is_none())
+    );
+    assert!(metrics.final_formation_deviation_m.is_none());
+    let gone = |f: &shoal_sim::Frame| f.vehicles[1];
+    let left = gone(frame_at(&recording, 121.0));
+    let last = gone(recording.frames.last().unwrap());
+    assert!(last.gone && left.gone);
+    assert_eq!(last.pose, left.pose);
+    assert_eq!(last.nu.u, 0.0);
+    assert_eq!(metrics.faults[1].how.as_deref(), Some("disappears"));
+    // The stopped leader counts in the nearest approach of two hulls, not in the farthest.
+    let nearest_to_wreck = recording
+        .frames
+        .iter()
+        .filter(|f| f.time_s > 101.0)
+        .map(|f| {
+            f.vehicles[2]
+                .pose
+                .position
+                .distance(f.vehicles[0].pose.position)
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(metrics.min_inter_vehicle_distance_m.unwrap() <= nearest_to_wreck + 1e-9);
+}
