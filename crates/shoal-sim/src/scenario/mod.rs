@@ -377,6 +377,12 @@ struct Checker<'a> {
 /// blackout, `faults`).
 pub const MAX_BURST_LENGTH: f64 = 1e6;
 
+/// A parser's message with the file's types named as docs/scenario-format.md names them
+/// (`RawCurrent` is the section `Current`).
+pub(crate) fn in_the_file_s_words(message: &str) -> String {
+    message.replace("`Raw", "`")
+}
+
 /// The largest navigation error accepted, m or m/sqrt(s): beyond it a vehicle does not know
 /// where it is at all.
 pub const MAX_NAVIGATION_ERROR_M: f64 = 1000.0;
@@ -632,7 +638,7 @@ impl Scenario {
                 origin: origin.to_string(),
                 line: e.span.start.line,
                 column: e.span.start.col,
-                message: e.code.to_string(),
+                message: in_the_file_s_words(&e.code.to_string()),
             })
     }
 

@@ -118,8 +118,11 @@ pub fn apply(raw: &RawScenario, o: &Override) -> Result<RawScenario, OverrideErr
                 Some(old) if whole(&old) && !whole(&o.value) => {
                     err(format!("a whole number >= 0 is expected (it was {old})"))
                 }
-                Some(old) => err(format!("{} (it was `{old}`)", e.code)),
-                None => err(e.code.to_string()),
+                Some(old) => err(format!(
+                    "{} (it was `{old}`)",
+                    super::in_the_file_s_words(&e.code.to_string())
+                )),
+                None => err(super::in_the_file_s_words(&e.code.to_string())),
             }
         })
 }

@@ -249,6 +249,18 @@ fn faults_that_cannot_happen_are_refused_with_the_field() {
     assert_eq!(s.faults.len(), 2);
 }
 
+/// A parser's message names the format's types as its reference does, not as the code does.
+#[test]
+fn a_misspelt_variant_is_named_in_the_file_s_words() {
+    let text = GOOD.replace(
+        "goal: (100.0, 0.0),",
+        "goal: (100.0, 0.0),\n    faults: [VehicleLost(vehicle: 0, at_s: 5.0, how: Vanishes)],",
+    );
+    let e = error(&text).to_string();
+    assert!(e.contains("`Vanishes`") && e.contains("`Loss`"), "{e}");
+    assert!(!e.contains("Raw"), "{e}");
+}
+
 /// A navigation error is a spread or a drift (not negative, not infinite) and a compass error
 /// within a half turn; a vehicle's own section is named by its place in the file.
 #[test]
