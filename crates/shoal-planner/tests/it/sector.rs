@@ -574,3 +574,15 @@ fn with_the_paper_s_sums_the_goal_term_needs_a_large_alpha() {
     assert!(sum > 10.0 * max, "sum {sum}, max {max}");
     assert!((0.5..5.0).contains(&max), "max {max}");
 }
+
+/// A planner that evaluates no sectors reports no sector terms (the trait's default), so a
+/// caller that takes alternatives from them takes none.
+#[test]
+fn a_planner_without_sectors_reports_no_terms() {
+    let planner = shoal_planner::FixedPlanner(Ok(shoal_planner::HeadingChoice {
+        heading: 0.0,
+        sector: None,
+        score: 0.0,
+    }));
+    assert!(shoal_planner::LocalPlanner::sector_terms(&planner).is_empty());
+}
