@@ -339,23 +339,10 @@ impl Observer for Recorder<'_> {
         }
         // The nearest two among every hull in the water (a stopped lost vehicle can be run
         // into); the farthest two among the group still under way (not the wreck left behind).
-        self.positions.clear();
-        self.positions.extend(
-            tick.vehicles
-                .iter()
-                .filter(|v| !v.gone)
-                .map(|v| v.pose.position),
-        );
-        let extremes = spacing_extremes(&mut self.positions, &mut self.scratch);
+        let (positions, scratch) = (&mut self.positions, &mut self.scratch);
+        let extremes = spacing_among(positions, scratch, tick.vehicles, |v| !v.gone);
         let far = if tick.vehicles.iter().any(|v| v.lost) {
-            self.positions.clear();
-            self.positions.extend(
-                tick.vehicles
-                    .iter()
-                    .filter(|v| !v.lost)
-                    .map(|v| v.pose.position),
-            );
-            spacing_extremes(&mut self.positions, &mut self.scratch).map(|(_, far)| far)
+            spacing_among(positions, scratch, tick.vehicles, |v| !v.lost).map(|(_, far)| far)
         } else {
             extremes.map(|(_, far)| far)
         };
@@ -471,6 +458,18 @@ impl Observer for Recorder<'_> {
             }
         }
     }
+}
+
+/// [`spacing_extremes`] of the `vehicles` that `keep` keeps, through the `positions` buffer.
+fn spacing_among(
+    positions: &mut Vec<DVec2>,
+    scratch: &mut Vec<DVec2>,
+    vehicles: &[VehicleSample],
+    keep: impl Fn(&VehicleSample) -> bool,
+) -> Option<(f64, f64)> {
+    positions.clear();
+    positions.extend(vehicles.iter().filter(|v| keep(v)).map(|v| v.pose.position));
+    spacing_extremes(positions, scratch)
 }
 
 /// The nearest and the farthest two of `points` are apart, m (`None` for fewer than two),

@@ -155,11 +155,13 @@ pub(super) fn validate(
             }
         };
         let time = |name: &str, t: f64| c.non_negative(&field(name), t);
-        let window = |from_s: f64, to_s: f64| -> Result<(f64, f64), ScenarioError> {
+        // A blackout's vehicle (or all) and its window.
+        let blackout = |v: Option<usize>, from_s: f64, to_s: f64| {
+            let v = v.map(vehicle).transpose()?;
             let from_s = time("from_s", from_s)?;
             let to_s = time("to_s", to_s)?;
             if to_s > from_s {
-                Ok((from_s, to_s))
+                Ok((v, from_s, to_s))
             } else {
                 Err(c.invalid(
                     field("to_s"),
@@ -208,9 +210,9 @@ pub(super) fn validate(
                 from_s,
                 to_s,
             } => {
-                let (from_s, to_s) = window(from_s, to_s)?;
+                let (vehicle, from_s, to_s) = blackout(v, from_s, to_s)?;
                 Fault::SonarBlackout {
-                    vehicle: v.map(vehicle).transpose()?,
+                    vehicle,
                     from_s,
                     to_s,
                 }
@@ -220,9 +222,9 @@ pub(super) fn validate(
                 from_s,
                 to_s,
             } => {
-                let (from_s, to_s) = window(from_s, to_s)?;
+                let (vehicle, from_s, to_s) = blackout(v, from_s, to_s)?;
                 Fault::CommsBlackout {
-                    vehicle: v.map(vehicle).transpose()?,
+                    vehicle,
                     from_s,
                     to_s,
                 }
