@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use shoal_behavior::Message;
 use shoal_geom::DVec2;
 
-use crate::scenario::CommsConfig;
+use crate::scenario::{CommsConfig, Modem};
 
 /// What decides whether a message is lost on its way to one recipient, and when it arrives:
 /// independent losses, or bursts (a two-state Gilbert-Elliott channel per sender and recipient),
@@ -17,6 +17,11 @@ use crate::scenario::CommsConfig;
 #[derive(Debug, Clone)]
 struct Channel {
     config: CommsConfig,
+    /// Each vehicle's modem, by id: a link is as lossy as its poorer end, as short as its
+    /// shorter-ranged one.
+    modems: Vec<Modem>,
+    /// Whether any link loses messages or has a range (else no draw is made).
+    draws: bool,
     /// Per sender and recipient (`from * vehicles + to`), whether the link is in a burst of
     /// losses; empty without bursts.
     in_burst: Vec<bool>,
@@ -26,9 +31,14 @@ struct Channel {
 }
 
 impl Channel {
-    fn new(config: CommsConfig, vehicles: usize) -> Self {
+    fn new(config: CommsConfig, modems: Vec<Modem>) -> Self {
+        let vehicles = modems.len();
         Self {
             config,
+            draws: modems
+                .iter()
+                .any(|m| m.loss_probability > 0.0 || m.range_m.is_some()),
+            modems,
             in_burst: if config.burst_length.is_some() {
                 vec![false; vehicles * vehicles]
             } else {
@@ -39,10 +49,29 @@ impl Channel {
         }
     }
 
+    /// How long `from` waits between two messages, s.
+    fn period_s(&self, from: usize) -> f64 {
+        self.modems
+            .get(from)
+            .map_or(self.config.period_s, |m| m.period_s)
+    }
+
+    /// Whether `to` is within reach of `from`'s messages.
+    fn reaches(&self, from: usize, to: usize, positions: &[DVec2]) -> bool {
+        let range = match (self.modems.get(from), self.modems.get(to)) {
+            (Some(a), Some(b)) => a.link(b).1,
+            _ => self.config.range_m,
+        };
+        range.is_none_or(|r| positions[from].distance(positions[to]) <= r)
+    }
+
     /// Whether a message from `from` to `to` is lost to the channel (range and blackouts
     /// aside): one draw, when there are losses at all.
     fn loses(&mut self, from: usize, to: usize, rng: &mut ChaCha8Rng) -> bool {
-        let p = self.config.loss_probability;
+        let p = match (self.modems.get(from), self.modems.get(to)) {
+            (Some(a), Some(b)) => a.link(b).0,
+            _ => self.config.loss_probability,
+        };
         if p <= 0.0 {
             return false;
         }
@@ -93,7 +122,6 @@ struct Broadcast {
 /// Messages in flight and each sender's last transmission.
 #[derive(Debug, Clone)]
 pub struct Comms {
-    config: CommsConfig,
     channel: Channel,
     last_sent_s: Vec<f64>,
     /// Every transmission not yet delivered to every recipient, in the order sent. Every message
@@ -110,11 +138,11 @@ pub struct Comms {
 }
 
 impl Comms {
-    /// A link among `vehicles` vehicles.
-    pub fn new(config: CommsConfig, vehicles: usize) -> Self {
+    /// A link among vehicles with these modems (by id).
+    pub fn new(config: CommsConfig, modems: Vec<Modem>) -> Self {
+        let vehicles = modems.len();
         Self {
-            config,
-            channel: Channel::new(config, vehicles),
+            channel: Channel::new(config, modems),
             last_sent_s: vec![f64::NEG_INFINITY; vehicles],
             in_flight: VecDeque::new(),
             first_seq: 0,
@@ -141,7 +169,7 @@ impl Comms {
         messages.clear();
         let from = message.from;
         if from >= self.last_sent_s.len()
-            || now_s - self.last_sent_s[from] < self.config.period_s - 1e-9
+            || now_s - self.last_sent_s[from] < self.channel.period_s(from) - 1e-9
         {
             return;
         }
@@ -151,18 +179,12 @@ impl Comms {
         let is_down = |id: usize| down.get(id).copied().unwrap_or(false);
         // One loss draw per recipient, in id order, whether or not it is in range or its link is
         // down (so a blackout leaves the other draws as they were).
-        if self.config.range_m.is_some()
-            || self.config.loss_probability > 0.0
-            || down.iter().any(|&d| d)
-        {
+        if self.channel.draws || down.iter().any(|&d| d) {
             for to in 0..recipients {
                 if to == from {
                     continue;
                 }
-                let in_range = self
-                    .config
-                    .range_m
-                    .is_none_or(|r| positions[from].distance(positions[to]) <= r);
+                let in_range = self.channel.reaches(from, to, positions);
                 let lost = self.channel.loses(from, to, rng);
                 if !in_range || lost || is_down(from) || is_down(to) {
                     missed.push(to);
@@ -225,7 +247,6 @@ mod plain {
 
     #[derive(Debug)]
     pub(super) struct PerRecipient {
-        config: CommsConfig,
         channel: Channel,
         last_sent_s: Vec<f64>,
         in_flight: Vec<VecDeque<(f64, Message)>>,
@@ -234,10 +255,10 @@ mod plain {
     }
 
     impl PerRecipient {
-        pub(super) fn new(config: CommsConfig, vehicles: usize) -> Self {
+        pub(super) fn new(config: CommsConfig, modems: Vec<Modem>) -> Self {
+            let vehicles = modems.len();
             Self {
-                config,
-                channel: Channel::new(config, vehicles),
+                channel: Channel::new(config, modems),
                 last_sent_s: vec![f64::NEG_INFINITY; vehicles],
                 in_flight: vec![VecDeque::new(); vehicles],
                 sent: 0,
@@ -259,7 +280,7 @@ mod plain {
             messages.clear();
             let from = message.from;
             if from >= self.last_sent_s.len()
-                || now_s - self.last_sent_s[from] < self.config.period_s - 1e-9
+                || now_s - self.last_sent_s[from] < self.channel.period_s(from) - 1e-9
             {
                 return;
             }
@@ -270,10 +291,7 @@ mod plain {
                     continue;
                 }
                 self.sent += 1;
-                let in_range = self
-                    .config
-                    .range_m
-                    .is_none_or(|r| positions[from].distance(positions[to]) <= r);
+                let in_range = self.channel.reaches(from, to, positions);
                 let lost = self.channel.loses(from, to, rng);
                 if !in_range || lost || down[from] || down[to] {
                     self.lost += 1;
@@ -324,6 +342,11 @@ mod tests {
             down_mask in 0u32..4096,
             jitter_s in prop::sample::select(vec![0.0, 0.4, 3.0]),
             burst_length in prop::option::of(1.0..20.0f64),
+            own in prop::collection::vec(
+                prop::option::of((0.0..3.0f64, prop::sample::select(vec![0.0, 0.3, 1.0]),
+                    prop::option::of(10.0..400.0f64))),
+                12,
+            ),
         ) {
             let config = CommsConfig {
                 period_s,
@@ -335,7 +358,17 @@ mod tests {
             };
             let n = positions.len();
             let positions: Vec<DVec2> = positions.iter().map(|&(x, y)| DVec2::new(x, y)).collect();
-            let (mut shared, mut plain) = (Comms::new(config, n), PerRecipient::new(config, n));
+            // Some vehicles with modems of their own.
+            let modems: Vec<Modem> = own[..n]
+                .iter()
+                .map(|o| o.map_or(config.modem(), |(period_s, loss_probability, range_m)| Modem {
+                    period_s,
+                    loss_probability,
+                    range_m,
+                }))
+                .collect();
+            let (mut shared, mut plain) =
+                (Comms::new(config, modems.clone()), PerRecipient::new(config, modems));
             let (mut rng_a, mut rng_b) =
                 (ChaCha8Rng::seed_from_u64(seed), ChaCha8Rng::seed_from_u64(seed));
             let (mut inbox_a, mut inbox_b) = (Vec::new(), Vec::new());
@@ -387,7 +420,10 @@ mod tests {
             (0.5, Some(20.0)),
             (0.3, None),
         ] {
-            let mut channel = Channel::new(config(p, length, 0.0), 2);
+            let mut channel = Channel::new(
+                config(p, length, 0.0),
+                vec![config(p, length, 0.0).modem(); 2],
+            );
             let mut rng = ChaCha8Rng::seed_from_u64(3);
             let n = 400_000;
             let losses: Vec<bool> = (0..n).map(|_| channel.loses(0, 1, &mut rng)).collect();
@@ -408,7 +444,7 @@ mod tests {
     /// never arrives before the one sent before it.
     #[test]
     fn jitter_delays_within_its_bound_and_keeps_the_order() {
-        let mut channel = Channel::new(config(0.0, None, 3.0), 2);
+        let mut channel = Channel::new(config(0.0, None, 3.0), vec![Modem::default(); 2]);
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let mut last = f64::NEG_INFINITY;
         let mut spread: f64 = 0.0;
@@ -423,7 +459,7 @@ mod tests {
             last = at;
         }
         assert!(spread > 2.9, "{spread}");
-        let mut plain = Channel::new(config(0.0, None, 0.0), 2);
+        let mut plain = Channel::new(config(0.0, None, 0.0), vec![Modem::default(); 2]);
         assert_eq!(plain.delivery(7.0, &mut rng), 7.2);
     }
 }

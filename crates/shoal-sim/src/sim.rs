@@ -450,7 +450,10 @@ impl<'s> Simulation<'s> {
             sonars,
             sonar_of,
             sonar_reach,
-            comms: Comms::new(scenario.comms, agents.len()),
+            comms: Comms::new(
+                scenario.comms,
+                scenario.vehicles.iter().map(|v| v.modem).collect(),
+            ),
             commands: Vec::with_capacity(agents.len()),
             fleet,
             current: scenario.current,
@@ -714,15 +717,16 @@ impl<'s> Simulation<'s> {
                 None
             };
         }
-        // A broadcast every link period at most: one missed decision is no change of leader.
-        let lately = t
-            - self.scenario.comms.period_s
-            - self.scenario.dt.seconds() * 0.5
-            - self.scenario.steps_per_decision as f64 * self.scenario.dt.seconds();
+        // A broadcast every link period at most (the sender's modem's): one missed decision is
+        // no change of leader.
+        let slack = self.scenario.dt.seconds() * 0.5
+            + self.scenario.steps_per_decision as f64 * self.scenario.dt.seconds();
+        let vehicles = &self.scenario.vehicles;
         if let Some(leader) = self
             .agents
             .iter()
-            .position(|a| a.lost.is_none() && a.led_at_s >= lately)
+            .zip(vehicles)
+            .position(|(a, v)| a.lost.is_none() && a.led_at_s >= t - v.modem.period_s - slack)
         {
             self.leader = leader;
         }

@@ -119,11 +119,14 @@ impl Fault {
     }
 }
 
-/// The faults of a file, validated against its `vehicles` vehicles.
+/// The faults of a file, validated against its `vehicles` vehicles and its `duration_s`: a
+/// fault that would strike after the run has ended, or a vehicle lost twice, is a mistake in
+/// the file, not a fault.
 pub(super) fn validate(
     c: &Checker<'_>,
     raw: &[RawFault],
     vehicles: usize,
+    duration_s: f64,
 ) -> Result<Vec<Fault>, ScenarioError> {
     if raw.len() > MAX_FAULTS {
         return Err(c.invalid(
@@ -133,6 +136,8 @@ pub(super) fn validate(
         ));
     }
     let mut faults = Vec::with_capacity(raw.len());
+    // Which fault, by index, loses each vehicle.
+    let mut lost_by: Vec<Option<usize>> = vec![None; vehicles];
     for (i, fault) in raw.iter().enumerate() {
         let field = |name: &str| format!("faults[{i}].{name}");
         let vehicle = |v: usize| {
@@ -154,12 +159,28 @@ pub(super) fn validate(
                 ))
             }
         };
-        let time = |name: &str, t: f64| c.non_negative(&field(name), t);
+        // A time the fault starts at: within the run.
+        let time = |name: &str, t: f64| {
+            let t = c.non_negative(&field(name), t)?;
+            if t < duration_s {
+                Ok(t)
+            } else {
+                Err(c.invalid(
+                    field(name),
+                    compact(t),
+                    format!(
+                        "must be before the run ends (duration_s = {}): the fault would never \
+                         happen",
+                        compact(duration_s)
+                    ),
+                ))
+            }
+        };
         // A blackout's vehicle (or all) and its window.
         let blackout = |v: Option<usize>, from_s: f64, to_s: f64| {
             let v = v.map(vehicle).transpose()?;
             let from_s = time("from_s", from_s)?;
-            let to_s = time("to_s", to_s)?;
+            let to_s = c.non_negative(&field("to_s"), to_s)?;
             if to_s > from_s {
                 Ok((v, from_s, to_s))
             } else {
@@ -175,14 +196,24 @@ pub(super) fn validate(
                 vehicle: v,
                 at_s,
                 how,
-            } => Fault::VehicleLost {
-                vehicle: vehicle(v)?,
-                at_s: time("at_s", at_s)?,
-                how: match how {
-                    RawLoss::Stops => Loss::Stops,
-                    RawLoss::Disappears => Loss::Disappears,
-                },
-            },
+            } => {
+                let vehicle = vehicle(v)?;
+                if let Some(first) = lost_by[vehicle].replace(i) {
+                    return Err(c.invalid(
+                        field("vehicle"),
+                        vehicle,
+                        format!("is lost already, by faults[{first}]: a vehicle is lost once"),
+                    ));
+                }
+                Fault::VehicleLost {
+                    vehicle,
+                    at_s: time("at_s", at_s)?,
+                    how: match how {
+                        RawLoss::Stops => Loss::Stops,
+                        RawLoss::Disappears => Loss::Disappears,
+                    },
+                }
+            }
             RawFault::RudderStuck {
                 vehicle: v,
                 at_s,

@@ -269,6 +269,31 @@ pub struct VehicleSpec {
     pub navigation: Navigation,
     /// Its sonar (the scenario's, or its own).
     pub sonar: SonarConfig,
+    /// Its modem (the scenario's `comms`, or its own settings over them).
+    pub modem: Modem,
+}
+
+/// One vehicle's modem (validated): a message between two vehicles is lost as often as the
+/// poorer modem of the two makes it, and reaches no farther than the shorter range.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Modem {
+    /// Minimum interval between two of its messages, s.
+    pub period_s: f64,
+    /// Probability that a message to or from it is lost, per recipient.
+    pub loss_probability: f64,
+    /// How far its messages reach, and from how far it hears, m (`None`: unlimited).
+    pub range_m: Option<f64>,
+}
+
+impl Modem {
+    /// The link between this modem and `other`: the higher loss and the shorter range.
+    pub fn link(&self, other: &Modem) -> (f64, Option<f64>) {
+        let range = match (self.range_m, other.range_m) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        (self.loss_probability.max(other.loss_probability), range)
+    }
 }
 
 /// Which vehicle model to simulate.
@@ -308,6 +333,17 @@ pub struct CommsConfig {
     pub jitter_s: f64,
     /// Mean length of a burst of losses, in messages (`None`: each message lost on its own).
     pub burst_length: Option<f64>,
+}
+
+impl CommsConfig {
+    /// The modem every vehicle has unless it has its own.
+    pub fn modem(&self) -> Modem {
+        Modem {
+            period_s: self.period_s,
+            loss_probability: self.loss_probability,
+            range_m: self.range_m,
+        }
+    }
 }
 
 /// A validated scenario.
@@ -709,7 +745,7 @@ impl Scenario {
         if noisy(self.sonar.noise) || self.vehicles.iter().any(|v| noisy(v.sonar.noise)) {
             parts.push("sonar noise");
         }
-        if self.comms.loss_probability > 0.0 && self.vehicles.len() > 1 {
+        if self.vehicles.len() > 1 && self.vehicles.iter().any(|v| v.modem.loss_probability > 0.0) {
             parts.push("comms loss");
         }
         if self.comms.jitter_s > 0.0 && self.vehicles.len() > 1 {
@@ -919,6 +955,7 @@ impl Scenario {
             start: leader_start,
             navigation: Navigation::default(),
             sonar: SonarConfig::default(),
+            modem: Modem::default(),
         }];
         let mut file_index = vec![leader_raw];
         for (i, v) in raw
@@ -966,6 +1003,7 @@ impl Scenario {
                 start,
                 navigation: Navigation::default(),
                 sonar: SonarConfig::default(),
+                modem: Modem::default(),
             });
             file_index.push(i);
         }
@@ -1150,29 +1188,61 @@ impl Scenario {
         let recovery_threshold = c.positive("behavior.recovery_threshold", b.recovery_threshold)?;
 
         let m = raw.comms;
+        // A modem's settings (the scenario's, or a vehicle's own over them), validated under
+        // the section's name.
+        let modem = |section: &str, rate_hz: f64, loss: f64, range: Option<f64>| {
+            Ok::<_, ScenarioError>(Modem {
+                period_s: 1.0 / c.positive(&format!("{section}.rate_hz"), rate_hz)?,
+                loss_probability: if (0.0..=1.0).contains(&loss) {
+                    loss
+                } else {
+                    return Err(c.invalid(
+                        format!("{section}.loss_probability"),
+                        loss,
+                        "must be a probability in [0, 1]",
+                    ));
+                },
+                range_m: match range {
+                    Some(r) => Some(c.positive(&format!("{section}.range_m"), r)?),
+                    None => None,
+                },
+            })
+        };
+        let shared = modem("comms", m.rate_hz, m.loss_probability, m.range_m)?;
+        // The section that sets the highest loss, and that loss: bursts must be able to be
+        // that rare.
+        let mut lossiest = ("comms".to_string(), shared.loss_probability);
+        for (v, &i) in vehicles.iter_mut().zip(&file_index) {
+            v.modem = match &raw.vehicles[i].comms {
+                Some(own) => {
+                    let section = format!("vehicles[{i}].comms");
+                    let own = modem(
+                        &section,
+                        own.rate_hz.unwrap_or(m.rate_hz),
+                        own.loss_probability.unwrap_or(m.loss_probability),
+                        own.range_m.or(m.range_m),
+                    )?;
+                    if own.loss_probability > lossiest.1 {
+                        lossiest = (section, own.loss_probability);
+                    }
+                    own
+                }
+                None => shared,
+            };
+        }
         let comms = CommsConfig {
-            period_s: 1.0 / c.positive("comms.rate_hz", m.rate_hz)?,
+            period_s: shared.period_s,
             latency_s: c.non_negative("comms.latency_s", m.latency_s)?,
-            loss_probability: if (0.0..=1.0).contains(&m.loss_probability) {
-                m.loss_probability
-            } else {
-                return Err(c.invalid(
-                    "comms.loss_probability",
-                    m.loss_probability,
-                    "must be a probability in [0, 1]",
-                ));
-            },
-            range_m: match m.range_m {
-                Some(r) => Some(c.positive("comms.range_m", r)?),
-                None => None,
-            },
+            loss_probability: shared.loss_probability,
+            range_m: shared.range_m,
             jitter_s: c.non_negative("comms.jitter_s", m.jitter_s)?,
             burst_length: match m.burst_length {
                 None => None,
                 Some(length) => {
                     // Bursts of mean length L start at rate p / (L (1 - p)) per message, which
-                    // must be a probability: L >= p / (1 - p).
-                    let p = m.loss_probability;
+                    // must be a probability: L >= p / (1 - p), for the lossiest link.
+                    let (section, p) = &lossiest;
+                    let p = *p;
                     let shortest = if p < 1.0 {
                         (p / (1.0 - p)).max(1.0)
                     } else {
@@ -1184,8 +1254,9 @@ impl Scenario {
                             compact(length),
                             format!(
                                 "must be a mean burst of {} to {MAX_BURST_LENGTH:e} messages \
-                                 (at least one, and at least p / (1 - p) with loss_probability \
-                                 p = {}, so that bursts can be that rare)",
+                                 (at least one, and at least p / (1 - p) with \
+                                 {section}.loss_probability p = {}, so that bursts can be that \
+                                 rare)",
                                 compact(shortest),
                                 compact(p)
                             ),
@@ -1253,7 +1324,7 @@ impl Scenario {
             }
         }
         .map_err(|e| c.invalid("current", current_value(&raw.current), e.to_string()))?;
-        let faults = faults::validate(&c, &raw.faults, vehicles.len())?;
+        let faults = faults::validate(&c, &raw.faults, vehicles.len(), raw.duration_s)?;
 
         Ok(Self {
             name: raw.name.clone(),

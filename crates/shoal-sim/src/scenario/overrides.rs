@@ -145,8 +145,8 @@ const OMITTED_WHEN_DEFAULT: &[(&str, &str)] = &[
 
 /// The canonical text of the default of a field the canonical text leaves out while it holds it.
 fn omitted_default(section: &str, field: &str) -> Option<String> {
-    // A vehicle's own navigation and sonar, `None` unless given.
-    if (field == "navigation" || field == "sonar") && section.starts_with("vehicles[") {
+    // A vehicle's own navigation, sonar and modem, `None` unless given.
+    if matches!(field, "navigation" | "sonar" | "comms") && section.starts_with("vehicles[") {
         return Some("None".to_string());
     }
     OMITTED_WHEN_DEFAULT

@@ -336,6 +336,29 @@ pub struct RawVehicle {
     /// out take the section's defaults, not the scenario's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sonar: Option<RawSonar>,
+    /// This vehicle's modem, where it differs from the scenario's `comms` (fields left out take
+    /// the scenario's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub comms: Option<RawModem>,
+}
+
+/// One vehicle's modem: how often it sends, how much it loses, how far it reaches. A message
+/// between two vehicles is as likely to be lost as the poorer of their two modems makes it and
+/// reaches no farther than the shorter-ranged one. Latency, jitter and bursts belong to the
+/// water between them and stay the scenario's (`comms`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawModem {
+    /// It sends at most this often, Hz (left out: `comms.rate_hz`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate_hz: Option<f64>,
+    /// Probability that a message to or from it is lost, per recipient (left out:
+    /// `comms.loss_probability`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loss_probability: Option<f64>,
+    /// Messages to or from it reach no farther than this, m (left out: `comms.range_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_m: Option<f64>,
 }
 
 /// A vehicle's navigation: the pose its pilot is given is the true one plus an error made of a

@@ -180,6 +180,39 @@ fn other_inconsistencies_are_named() {
             "comms.jitter_s",
         ),
         (
+            GOOD.replace(
+                "start: Some((0.0, 0.0, 0.0)))",
+                "start: Some((0.0, 0.0, 0.0)), comms: Some((loss_probability: Some(1.5))))",
+            ),
+            "vehicles[0].comms.loss_probability",
+        ),
+        (
+            GOOD.replace(
+                "start: Some((0.0, 0.0, 0.0)))",
+                "start: Some((0.0, 0.0, 0.0)), comms: Some((rate_hz: Some(0.0))))",
+            ),
+            "vehicles[0].comms.rate_hz",
+        ),
+        (
+            GOOD.replace(
+                "start: Some((0.0, 0.0, 0.0)))",
+                "start: Some((0.0, 0.0, 0.0)), comms: Some((range_m: Some(-3.0))))",
+            ),
+            "vehicles[0].comms.range_m",
+        ),
+        // The burst length must suit the lossiest modem, not only the scenario's.
+        (
+            GOOD.replace(
+                "start: Some((0.0, 0.0, 0.0)))",
+                "start: Some((0.0, 0.0, 0.0)), comms: Some((loss_probability: Some(0.9))))",
+            )
+            .replace(
+                "goal: (100.0, 0.0),",
+                "goal: (100.0, 0.0),\n    comms: (loss_probability: 0.1, burst_length: Some(2.0)),",
+            ),
+            "comms.burst_length",
+        ),
+        (
             GOOD.replace("(role: Leader,", "(role: Follower,"),
             "vehicles",
         ),
@@ -235,6 +268,23 @@ fn faults_that_cannot_happen_are_refused_with_the_field() {
             "faults[1].from_s",
             "inf",
         ),
+        // After the run's end (duration_s 10): it would never happen.
+        (
+            "VehicleLost(vehicle: 0, at_s: 10.0)",
+            "faults[1].at_s",
+            "10",
+        ),
+        (
+            "SonarBlackout(from_s: 12.0, to_s: 20.0)",
+            "faults[1].from_s",
+            "12",
+        ),
+        // A vehicle is lost once.
+        (
+            "VehicleLost(vehicle: 0, at_s: 2.0), VehicleLost(vehicle: 0, at_s: 3.0)",
+            "faults[2].vehicle",
+            "0",
+        ),
     ];
     for (fault, expected, shown) in cases {
         match Scenario::from_ron(&with(fault), "bad.ron") {
@@ -246,6 +296,10 @@ fn faults_that_cannot_happen_are_refused_with_the_field() {
         }
     }
     let s = Scenario::from_ron(&with("SonarBlackout(from_s: 5.0, to_s: 9.0)"), "good.ron").unwrap();
+    assert_eq!(s.faults.len(), 2);
+    // A window may outlast the run.
+    let s =
+        Scenario::from_ron(&with("SonarBlackout(from_s: 5.0, to_s: 90.0)"), "good.ron").unwrap();
     assert_eq!(s.faults.len(), 2);
 }
 

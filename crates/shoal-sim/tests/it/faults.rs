@@ -489,3 +489,54 @@ fn what_the_recording_says_of_the_lost() {
         .fold(f64::INFINITY, f64::min);
     assert!(metrics.min_inter_vehicle_distance_m.unwrap() <= nearest_to_wreck + 1e-9);
 }
+
+/// A vehicle's own modem: a follower whose modem loses everything is heard by nobody and hears
+/// nobody, the others still hear each other; a short-ranged one cuts the links that reach
+/// beyond it; one that sends less often sends fewer messages. A modem given the scenario's own
+/// settings changes nothing.
+#[test]
+fn a_vehicle_with_its_own_modem_links_with_it() {
+    use shoal_sim::scenario::raw::RawModem;
+    let count = |modem: Option<RawModem>| {
+        let mut raw = Scenario::load(&crate::scenario_path("formation-simple"))
+            .unwrap()
+            .raw;
+        raw.duration_s = 30.0;
+        raw.vehicles[1].comms = modem;
+        let scenario = Scenario::validate(raw, "modem").unwrap();
+        let pilots = shoal_sim::proposed_pilots(&scenario).unwrap();
+        let mut sim = Simulation::new(&scenario, pilots).unwrap();
+        sim.run(&mut ());
+        sim.comms_counts()
+    };
+    let (sent, lost) = count(None);
+    assert_eq!(lost, 0);
+    assert_eq!(
+        count(Some(RawModem {
+            rate_hz: Some(1.0),
+            loss_probability: Some(0.0),
+            range_m: None,
+        })),
+        (sent, 0)
+    );
+    // Every message to or from vehicle 1 is lost: four of each period's six.
+    let (sent_b, lost_b) = count(Some(RawModem {
+        loss_probability: Some(1.0),
+        ..RawModem::default()
+    }));
+    assert_eq!(sent_b, sent);
+    assert_eq!(3 * lost_b, 2 * sent_b, "{lost_b} of {sent_b}");
+    // A range shorter than the formation's spacing (the followers are 20 m and more from the
+    // leader and from each other): nothing reaches vehicle 1 or comes from it.
+    let (sent_c, lost_c) = count(Some(RawModem {
+        range_m: Some(5.0),
+        ..RawModem::default()
+    }));
+    assert_eq!((sent_c, 3 * lost_c), (sent, 2 * sent));
+    // Sending once every 5 s instead of every second: vehicle 1 offers a fifth of its share.
+    let (sent_d, _) = count(Some(RawModem {
+        rate_hz: Some(0.2),
+        ..RawModem::default()
+    }));
+    assert!(sent_d < sent && sent_d * 3 > sent, "{sent_d} of {sent}");
+}

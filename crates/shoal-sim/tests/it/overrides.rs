@@ -146,6 +146,8 @@ fn sections_left_out_at_their_default_are_set_whole_or_by_field() {
     )
     .unwrap();
     assert_eq!(r.vehicles[1].navigation.unwrap().heading_sigma_deg, 3.0);
+    let r = set(&base, "vehicles[1].comms=Some((range_m: Some(40.0)))").unwrap();
+    assert_eq!(r.vehicles[1].comms.unwrap().range_m, Some(40.0));
     let r = set(&base, "faults=[ThrustLost(vehicle: 1, at_s: 5.0)]").unwrap();
     assert_eq!(r.faults.len(), 1);
     let e = set(&base, "faults[0].at_s=3.0").unwrap_err();
