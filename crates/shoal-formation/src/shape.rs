@@ -295,22 +295,19 @@ impl Formation {
     /// column, a single vehicle) gives 0.
     pub fn lateral_compression(&self, min_separation: f64) -> Result<f64, FormationError> {
         positive("min_separation", min_separation)?;
-        let shape = self.shape_in_body();
+        // Only pairs less than d_min apart along the body's x constrain s: sorted along x, each
+        // vehicle is paired with those that follow it within d_min (a sweep), not with all of
+        // them, so a thousand-vehicle wedge costs thousands of pairs, not half a million (every
+        // follower's standby leader computes this once).
+        let mut shape = self.shape_in_body();
+        shape.sort_by(|a, b| a.x.total_cmp(&b.x));
         let mut s = 0.0_f64;
         for (i, a) in shape.iter().enumerate() {
-            for b in &shape[i + 1..] {
-                let dx = (a.x - b.x).abs();
-                let dy = (a.y - b.y).abs();
-                if dy < LATERAL_EPSILON {
-                    continue;
-                }
-                // sqrt(d² − dx²) as sqrt((d − dx)(d + dx)): no cancellation, no overflow.
-                let needed = if dx >= min_separation {
-                    0.0
-                } else {
-                    ((min_separation - dx) * (min_separation + dx)).sqrt()
-                };
-                s = s.max(needed / dy);
+            for b in shape[i + 1..]
+                .iter()
+                .take_while(|b| b.x - a.x < min_separation)
+            {
+                s = s.max(pair_compression(*a, *b, min_separation));
             }
         }
         Ok(s.min(1.0))
@@ -330,5 +327,57 @@ impl Formation {
         let s = self.lateral_compression(min_separation)?;
         positive("safety_distance", safety_distance)?;
         Ok(s * self.lateral_extent() + 2.0 * safety_distance)
+    }
+}
+
+/// The compression factor at which the pair `a`, `b` (body frame) is `min_separation` apart,
+/// longitudinal offsets unchanged: sqrt(max(0, d_min² − dx²)) / |dy|, and 0 for a pair side by
+/// side in x (dy = 0 does not constrain).
+fn pair_compression(a: DVec2, b: DVec2, min_separation: f64) -> f64 {
+    let dx = (a.x - b.x).abs();
+    let dy = (a.y - b.y).abs();
+    if dy < LATERAL_EPSILON || dx >= min_separation {
+        return 0.0;
+    }
+    // sqrt(d² − dx²) as sqrt((d − dx)(d + dx)): no cancellation, no overflow.
+    ((min_separation - dx) * (min_separation + dx)).sqrt() / dy
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The plain twin of [`Formation::lateral_compression`]: every pair.
+    fn every_pair(formation: &Formation, min_separation: f64) -> f64 {
+        let shape = formation.shape_in_body();
+        let mut s = 0.0_f64;
+        for (i, a) in shape.iter().enumerate() {
+            for b in &shape[i + 1..] {
+                s = s.max(pair_compression(*a, *b, min_separation));
+            }
+        }
+        s.min(1.0)
+    }
+
+    proptest! {
+        /// The sweep along x finds the factor every pair gives, to the bit, for any shape
+        /// (slots on a coarse grid, so that pairs level in x or y, and exactly d_min apart in
+        /// x, are common).
+        #[test]
+        fn the_sweep_gives_what_every_pair_gives(
+            slots in prop::collection::vec((1u32..40, -18i32..18), 1..40),
+            min_separation in prop::sample::select(vec![2.5, 5.0, 10.0, 17.0]),
+        ) {
+            let slots: Vec<Slot> = slots
+                .iter()
+                .map(|&(d, a)| Slot::new(2.5 * f64::from(d), f64::from(a) * 10f64.to_radians()))
+                .collect();
+            let Ok(formation) = Formation::new(FormationKind::Custom, slots) else {
+                return Ok(());
+            };
+            let fast = formation.lateral_compression(min_separation).unwrap();
+            prop_assert_eq!(fast.to_bits(), every_pair(&formation, min_separation).to_bits());
+        }
     }
 }
