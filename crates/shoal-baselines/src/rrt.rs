@@ -11,7 +11,7 @@ use shoal_behavior::{
     BehaviorKind, Command, Decision, MemberState, Message, MessageBody, Observation, Pilot,
     PilotStatus,
 };
-use shoal_geom::{DVec2, Hull, heading_of};
+use shoal_geom::{DVec2, Hull, heading_of, point_segment_distance};
 
 use crate::SingleSetup;
 use crate::apf::hold;
@@ -113,18 +113,6 @@ impl RrtFailure {
             Self::GoalBlocked { .. } => stuck::RRT_GOAL_BLOCKED,
         }
     }
-}
-
-/// Distance from `point` to the segment `a`-`b`.
-fn point_segment_distance(point: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((point - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    point.distance(a + ab * t)
 }
 
 /// The exact distance from the segment `a`-`b` to `hull`: 0 when they touch or overlap.

@@ -9,7 +9,7 @@
 //! bearing itself, so in open water the method is the paper's.
 
 use pathfinding::prelude::astar;
-use shoal_geom::{DVec2, Hull, angle_diff, heading_of};
+use shoal_geom::{DVec2, Hull, angle_diff, heading_of, point_segment_distance};
 
 /// The grid's cell, m: fine enough that a passage the group fits through shows as free cells
 /// (the disc is shrunk by [`CELL_SLACK`] cells to make sure of it), coarse enough that a search
@@ -315,18 +315,11 @@ impl Router {
             hi.x.floor().min(n - 1.0) as usize,
             hi.y.floor().min(n - 1.0) as usize,
         );
-        let d = b - a;
-        let len2 = d.length_squared();
         for j in j0..=j1 {
             for i in i0..=i1 {
                 let c = self.origin + DVec2::new(i as f64 + 0.5, j as f64 + 0.5) * CELL_M;
-                let t = if len2 > 0.0 {
-                    ((c - a).dot(d) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
                 let cell = &mut self.clear[j * self.n + i];
-                *cell = cell.min((a + d * t).distance(c));
+                *cell = cell.min(point_segment_distance(c, a, b));
             }
         }
     }

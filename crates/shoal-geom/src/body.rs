@@ -47,14 +47,7 @@ impl VehicleHull {
 
     /// Distance from a point to the hull's surface; 0 inside.
     pub fn distance_to_point(&self, point: DVec2) -> f64 {
-        let seg = self.bow - self.stern;
-        let len2 = seg.length_squared();
-        let t = if len2 > 0.0 {
-            ((point - self.stern).dot(seg) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        ((self.stern + seg * t).distance(point) - self.radius).max(0.0)
+        (crate::point_segment_distance(point, self.stern, self.bow) - self.radius).max(0.0)
     }
 
     /// Range from `origin` along the unit `dir` to the hull, if hit within `max_range`.

@@ -228,13 +228,7 @@ impl Hull {
             let (a, b) = (v[i], v[(i + 1) % n]);
             let ab = b - a;
             inside &= ab.perp_dot(p - a) >= 0.0;
-            let len2 = ab.length_squared();
-            let t = if len2 > 0.0 {
-                ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            best = best.min(p.distance(a + ab * t));
+            best = best.min(crate::point_segment_distance(p, a, b));
         }
         if inside { 0.0 } else { best }
     }
@@ -385,18 +379,10 @@ fn simplify(v: &mut Vec<DVec2>, scratch: &mut SimplifyScratch, tolerance: f64, m
         let n = v.len();
         let (before, after) = ((i + n - 1) % n, (i + 1) % n);
         let (a, b) = (v[before], v[after]);
-        let chord = b - a;
-        let len2 = chord.length_squared();
         let mut j = (index[before] + 1) % total;
         let mut worst = 0.0f64;
         while j != index[after] {
-            let p = original[j];
-            let t = if len2 > 0.0 {
-                ((p - a).dot(chord) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            worst = worst.max(p.distance(a + chord * t));
+            worst = worst.max(crate::point_segment_distance(original[j], a, b));
             j = (j + 1) % total;
         }
         worst

@@ -19,7 +19,7 @@ pub use body::VehicleHull;
 pub use hull::{Hull, Tangents, passes_between, range_along};
 pub use math::{
     APPROX_ATAN2_ERROR, DVec2, Pose, angle_diff, approx_atan2, deg, heading_of, heading_vector,
-    wrap_angle,
+    point_segment_distance, segment_fraction, wrap_angle,
 };
 pub use perception::{
     CONFIRM_WITHIN_S, FREE_WATER_TOLERANCE, HullMemory, MAX_TENTATIVE, PerceptionConfig,

@@ -51,6 +51,26 @@ pub fn heading_vector(heading: f64) -> DVec2 {
     DVec2::new(c, s)
 }
 
+/// Where along the segment `a`-`b` the point nearest `p` lies, as a fraction of the way from
+/// `a` to `b` in [0, 1] (0 for a segment of no length).
+#[inline]
+pub fn segment_fraction(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Distance from `p` to the segment `a`-`b`: the one formula every crate uses, so that two
+/// checks of the same geometry agree to the bit.
+#[inline]
+pub fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    p.distance(a + (b - a) * segment_fraction(p, a, b))
+}
+
 /// The heading of a vector (`atan2`), in (-pi, pi]; 0 for the zero vector.
 #[inline]
 pub fn heading_of(v: DVec2) -> f64 {

@@ -1022,16 +1022,7 @@ impl NearCache {
 
 /// Minimum distance between segments ab and cd.
 fn segment_distance(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> f64 {
-    let point_segment = |p: DVec2, s0: DVec2, s1: DVec2| {
-        let seg = s1 - s0;
-        let len2 = seg.length_squared();
-        let t = if len2 > 0.0 {
-            ((p - s0).dot(seg) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        (s0 + seg * t).distance(p)
-    };
+    let point_segment = shoal_geom::point_segment_distance;
     let cross = |o: DVec2, p: DVec2, q: DVec2| (p - o).perp_dot(q - o);
     let (d1, d2, d3, d4) = (
         cross(c, d, a),

@@ -31,7 +31,10 @@ use std::fmt::Display;
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use shoal_geom::{DVec2, Obstacle, ObstacleShape, Pose, angle_diff, deg, heading_of};
+use shoal_geom::{
+    DVec2, Obstacle, ObstacleShape, Pose, angle_diff, deg, heading_of, point_segment_distance,
+    segment_fraction,
+};
 
 use super::WORLD_STREAM;
 use super::raw::{RawGeneratedCurrent, RawGenerator};
@@ -428,18 +431,6 @@ fn segment_intersection(p0: DVec2, p1: DVec2, q0: DVec2, q1: DVec2) -> Option<DV
     let t = (q0 - p0).perp_dot(s) / denom;
     let u = (q0 - p0).perp_dot(r) / denom;
     ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then(|| p0 + r * t)
-}
-
-/// Distance from `p` to segment `a`-`b`.
-fn point_segment_distance(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-    let ab = b - a;
-    let len2 = ab.length_squared();
-    let t = if len2 > 0.0 {
-        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + ab * t)
 }
 
 /// Distance between segments `a0`-`a1` and `b0`-`b1`.
@@ -1809,13 +1800,8 @@ mod scatter {
                     break;
                 }
                 let (a, b) = (chain[k - 1], chain[k]);
-                let ab = b - a;
-                let t = if ab.length_squared() > 0.0 {
-                    ((q - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let d = q.distance(a + ab * t);
+                let t = segment_fraction(q, a, b);
+                let d = q.distance(a + (b - a) * t);
                 if d < best.0 {
                     best = (d, arc[k - 1] + t * (arc[k] - arc[k - 1]));
                 }
