@@ -240,11 +240,64 @@ pub(crate) fn purity(root: &Path) -> Vec<String> {
     problems
 }
 
+/// Crates whose code decides from what a vehicle senses and is told: they never see the true
+/// world, only scans, perceived hulls and messages.
+const BLIND: &[&str] = &["shoal-planner", "shoal-behavior", "shoal-baselines"];
+
+/// Sources of the blind crates allowed to name the true world, with the reason.
+const SIGHTED: &[(&str, &str)] = &[(
+    "crates/shoal-behavior/src/testing.rs",
+    "the test doubles play the simulator's part: they ping a world to make the scans a pilot is given",
+)];
+
+/// No pilot, planner, behaviour or baseline source names the true `World` (the simulator's
+/// ground truth): what a pilot decides from must be what its vehicle could know.
+pub(crate) fn blindness(root: &Path) -> Vec<String> {
+    let mut problems = Vec::new();
+    for name in BLIND {
+        let dir = root.join("crates").join(name);
+        let mut files = Vec::new();
+        rust_files(&dir.join("src"), &mut files);
+        for file in files {
+            let relative = file.strip_prefix(root).unwrap_or(&file);
+            if SIGHTED.iter().any(|(path, _)| relative == Path::new(path)) {
+                continue;
+            }
+            let Ok(text) = fs::read_to_string(&file) else {
+                continue;
+            };
+            for (line_no, line) in text.lines().enumerate() {
+                let code = line.split("//").next().unwrap_or("");
+                if names_the_world(code) {
+                    problems.push(format!(
+                        "{}:{}: `World` in `{name}`: pilots, planners and baselines decide from \
+                         what the vehicle senses, never from the true world",
+                        relative.display(),
+                        line_no + 1
+                    ));
+                }
+            }
+        }
+    }
+    problems
+}
+
+/// Whether a line of code names the type `World` (as a whole word).
+fn names_the_world(code: &str) -> bool {
+    code.match_indices("World").any(|(at, _)| {
+        let before = code[..at].chars().next_back();
+        let after = code[at + "World".len()..].chars().next();
+        let word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
+        !word(before) && !word(after)
+    })
+}
+
 /// All tidy checks.
 pub(crate) fn check(root: &Path) -> Vec<String> {
     let mut problems = layering(root);
     problems.extend(crate_docs(root));
     problems.extend(purity(root));
+    problems.extend(blindness(root));
     problems
 }
 
@@ -266,6 +319,16 @@ mod tests {
     fn every_lib_opens_with_its_job() {
         let problems = crate_docs(&root());
         assert!(problems.is_empty(), "{}", problems.join("\n"));
+    }
+
+    #[test]
+    fn no_pilot_names_the_true_world() {
+        let problems = blindness(&root());
+        assert!(problems.is_empty(), "{}", problems.join("\n"));
+        assert!(names_the_world("fn f(w: &World) {}"));
+        assert!(names_the_world("use shoal_geom::{World, Hull};"));
+        assert!(!names_the_world("let world_size = WorldBox::default();"));
+        assert!(!names_the_world("struct MyWorldView;"));
     }
 
     #[test]
