@@ -179,9 +179,12 @@ fn run_experiment(
     let mut runs = run::read_comparison(&out)?;
     for r in &mut runs {
         run::read_frames(&out, r)?;
-        // The trajectories (3 MB in all) are not kept; the command above writes them again.
-        let csv = out.join(&r.algorithm).join("trajectory.csv");
-        fs::remove_file(&csv).map_err(|e| format!("cannot remove {}: {e}", csv.display()))?;
+        // The trajectories (3 MB in all) and the replays are not kept; the command above
+        // writes them again.
+        for name in ["trajectory.csv", "replay.html"] {
+            let file = out.join(&r.algorithm).join(name);
+            fs::remove_file(&file).map_err(|e| format!("cannot remove {}: {e}", file.display()))?;
+        }
     }
     Ok(runs)
 }

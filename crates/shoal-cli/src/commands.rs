@@ -114,7 +114,7 @@ pub(crate) fn simulate(
     })
 }
 
-/// Writes the five files of a run into `dir`, as one set (see [`output::FileSet`]):
+/// Writes the six files of a run into `dir`, as one set (see [`output::FileSet`]):
 /// `trajectory` already written as the run went.
 pub(crate) fn write_run(
     dir: &Path,
@@ -142,6 +142,11 @@ pub(crate) fn write_run(
     files.add(
         "deviation.svg",
         shoal_report::deviation_svg(scenario, recording, &dev).into_bytes(),
+    );
+    files.add(
+        "replay.html",
+        shoal_report::replay_html(scenario, recording, algorithm, &metrics.outcome_detail)
+            .into_bytes(),
     );
     files.commit(dir)
 }
@@ -181,7 +186,7 @@ pub(crate) fn run(
     .map_err(Failure::failed)?;
     say!("{}", shoal_report::summary_table(&run.metrics));
     say!(
-        "wrote {}/{{trajectory.csv, metrics.json, world.json, figure.svg, deviation.svg}}",
+        "wrote {}/{{trajectory.csv, metrics.json, world.json, figure.svg, deviation.svg, replay.html}}",
         dir.display()
     );
     if run.metrics.outcome == "reached" {

@@ -134,8 +134,8 @@ impl ScenarioFlags {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a scenario and write trajectory.csv, metrics.json, world.json, figure.svg and
-    /// deviation.svg.
+    /// Run a scenario and write trajectory.csv, metrics.json, world.json, figure.svg,
+    /// deviation.svg and replay.html.
     /// Exits 0 when every vehicle reached its goal, 3 when the run ended otherwise.
     Run {
         /// The scenario file (RON).

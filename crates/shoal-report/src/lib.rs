@@ -8,6 +8,7 @@
 mod deviation;
 mod draw;
 mod num;
+mod replay;
 mod scene;
 mod stats_plot;
 mod style;
@@ -15,6 +16,7 @@ mod table;
 mod view;
 
 pub use deviation::{DeviationOptions, deviation_svg};
+pub use replay::replay_html;
 pub use scene::{SceneOptions, comparison_svg, scene_svg};
 pub use stats_plot::{CdfSeries, IntervalSeries, cdf_plot_svg, interval_plot_svg};
 pub use table::{comparison_markdown, summary_table};

@@ -60,6 +60,7 @@ fn run_writes_the_five_files_with_the_promised_keys() {
         "world.json",
         "figure.svg",
         "deviation.svg",
+        "replay.html",
     ] {
         assert!(out.join(file).exists(), "{file} missing");
     }
@@ -153,6 +154,7 @@ fn the_same_scenario_and_seed_give_identical_outputs() {
         "world.json",
         "figure.svg",
         "deviation.svg",
+        "replay.html",
     ] {
         assert_eq!(
             std::fs::read(a.join(file)).unwrap(),

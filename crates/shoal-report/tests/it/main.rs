@@ -2,6 +2,7 @@
 //! hand-made recordings.
 
 mod deviation;
+mod replay;
 mod scene;
 mod support;
 mod tables;
