@@ -1,4 +1,4 @@
-// The replay page (`replay.html`, written by `shoal run`) in a real browser: Debian's headless
+// The replay page (`replay.html` of `shoal run`, `comparison.html` of `shoal compare`) in a real browser: Debian's headless
 // Chromium, driven by playwright-core. It loads from disk with no network and no console error;
 // it draws a scene; a later frame differs from the first where the vehicles moved; the slider,
 // the vehicle selector and play change what is drawn. Screenshots of each state are kept.
@@ -110,6 +110,23 @@ try {
     check((await page.evaluate(() => window.replay.selected())) === 1, "the selector selects vehicle 1");
     check((await differing("later", "selected")) > 0, "selecting vehicle 1 changes what is drawn");
     await page.screenshot({ path: join(shotDir, "replay-vehicle-1.png") });
+  }
+
+  // A comparison: another algorithm's run shown through the run selector.
+  const algorithms = await page.locator("#run option").allTextContents();
+  if (algorithms.length > 1) {
+    await keep("before-run");
+    await page.selectOption("#run", algorithms[1]);
+    await keep("other-run");
+    check((await page.evaluate(() => window.replay.run())) === algorithms[1], `the run selector shows ${algorithms[1]}`);
+    check((await differing("before-run", "other-run")) > 0, "showing another algorithm's run changes what is drawn");
+    await page.screenshot({ path: join(shotDir, "replay-other-run.png") });
+    await page.locator("#overlay").uncheck();
+    await keep("alone");
+    check((await differing("other-run", "alone")) > 0, "the overlay of the other runs can be turned off");
+    await page.selectOption("#run", algorithms[0]);
+  } else {
+    check(await page.locator("#runs").isHidden(), "a single run has no run selector");
   }
 
   // Play moves the frame on; pause stops it.

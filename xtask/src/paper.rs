@@ -176,6 +176,9 @@ fn run_experiment(
         args.push("--no-timing");
     }
     shoal_command(root, shoal, &args)?;
+    // The replay pages are not kept either (a few hundred kB a scene); the command writes them.
+    let page = out.join("comparison.html");
+    fs::remove_file(&page).map_err(|e| format!("cannot remove {}: {e}", page.display()))?;
     let mut runs = run::read_comparison(&out)?;
     for r in &mut runs {
         run::read_frames(&out, r)?;

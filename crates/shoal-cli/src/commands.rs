@@ -278,10 +278,24 @@ pub(crate) fn compare(
         "comparison.svg",
         shoal_report::comparison_svg(&scenario, &runs).into_bytes(),
     );
+    let replays: Vec<shoal_report::ReplayRun<'_>> = runs
+        .iter()
+        .zip(&metrics)
+        .map(|((algorithm, recording), m)| shoal_report::ReplayRun {
+            algorithm,
+            recording,
+            detail: &m.outcome_detail,
+        })
+        .collect();
+    files.add(
+        "comparison.html",
+        shoal_report::comparison_html(&scenario, &replays).into_bytes(),
+    );
     files.commit(&dir).map_err(Failure::failed)?;
     say!("{table}");
     say!(
-        "wrote {}/{{comparison.json, comparison.md, comparison.svg}} and one folder per algorithm",
+        "wrote {}/{{comparison.json, comparison.md, comparison.svg, comparison.html}} and one folder \
+         per algorithm",
         dir.display()
     );
     let failed: Vec<String> = metrics

@@ -16,7 +16,7 @@ mod table;
 mod view;
 
 pub use deviation::{DeviationOptions, deviation_svg};
-pub use replay::replay_html;
+pub use replay::{ReplayRun, comparison_html, replay_html};
 pub use scene::{SceneOptions, comparison_svg, scene_svg};
 pub use stats_plot::{CdfSeries, IntervalSeries, cdf_plot_svg, interval_plot_svg};
 pub use table::{comparison_markdown, summary_table};

@@ -1,19 +1,22 @@
-// The replay of one shoal run. The data (the <script id="run-data"> element) holds:
-//   name, algorithm, detail     the scenario, the algorithm, the outcome's sentence
+// The replay of shoal runs of one scenario (one run, or several algorithms side by side). The
+// data (the <script id="run-data"> element) holds:
+//   name                        the scenario
 //   goal [x, y], hull [length, beam]                       metres, world frame
 //   behaviors [name, ...]       behaviour names by number (trajectory.csv's)
 //   vehicles [{id, role}]       by id (0 the leader)
 //   obstacles [{id, c:[x,y], r} | {id, p:[x0,y0, x1,y1, ...]}]
-//   frames [[t, delta|null, x, y, heading, behavior, x, y, ...]]   one block of four per vehicle
-//   switches [[t, formation]]   formation changes the leader commanded
-//   outcome {kind, time, vehicle|null}
-// The page's address may hold `#t=SECONDS&v=ID`: the time and the vehicle shown first.
+//   runs [{algorithm, detail, frames, switches, outcome}], each with
+//     detail                    the outcome's sentence
+//     frames [[t, delta|null, x, y, heading, behavior, x, y, ...]]   four numbers per vehicle
+//     switches [[t, formation]] formation changes the leader commanded
+//     outcome {kind, time, vehicle|null}
+// The page's address may hold `#t=SECONDS&v=ID&run=ALGORITHM`: what is shown first.
 "use strict";
 (function () {
   const run = JSON.parse(document.getElementById("run-data").textContent);
   const n = run.vehicles.length;
-  const frames = run.frames;
-  const last = frames.length - 1;
+  // The run shown (the others are drawn over it, fainter, when asked for).
+  let cur = run.runs[0], frames = cur.frames, last = frames.length - 1;
   const BEHAVIOR_COLORS = {
     move_to_goal: "#2a9d8f", avoid_obstacle: "#e76f51", keep: "#8ab17d", follow: "#457b9d",
     reform: "#e9c46a", hold: "#6c757d", other: "#b5838d", lost: "#222222",
@@ -26,9 +29,15 @@
   const scene = $("scene"), plot = $("delta");
   const sctx = scene.getContext("2d"), pctx = plot.getContext("2d");
   const slider = $("slider"), playButton = $("play"), speedSelect = $("speed"), vehicleSelect = $("vehicle");
-  $("title").textContent = run.name + " — " + run.algorithm;
-  $("detail").textContent = run.detail;
-  slider.max = String(Math.max(last, 0));
+  $("title").textContent = run.name + " — " + run.runs.map((r) => r.algorithm).join(", ");
+  const runSelect = $("run"), overlay = $("overlay");
+  for (const r of run.runs) {
+    const o = document.createElement("option");
+    o.value = r.algorithm;
+    o.textContent = r.algorithm;
+    runSelect.appendChild(o);
+  }
+  if (run.runs.length < 2) $("runs").hidden = true;
 
   for (const v of run.vehicles) {
     const o = document.createElement("option");
@@ -46,14 +55,16 @@
 
   // State: the frame shown, the vehicle selected, the view (world metres to canvas pixels).
   let index = 0, selected = 0, playing = false, simTime = frames.length ? frames[0][0] : 0;
+  const RUN_COLORS = ["#7b2cbf", "#d62828", "#2a9d8f", "#f77f00", "#3a86ff", "#8d6e63"];
   const view = { scale: 1, x: 0, y: 0 };
-  const at = (k, v) => { const f = frames[k], o = 2 + 4 * v; return { x: f[o], y: f[o + 1], h: f[o + 2], b: f[o + 3] }; };
+  const atIn = (fs, k, v) => { const f = fs[k], o = 2 + 4 * v; return { x: f[o], y: f[o + 1], h: f[o + 2], b: f[o + 3] }; };
+  const at = (k, v) => atIn(frames, k, v);
 
   // The scene's extent: obstacles, tracks and goal.
   function bounds() {
     let x0 = run.goal[0], x1 = run.goal[0], y0 = run.goal[1], y1 = run.goal[1];
     const grow = (x, y, r) => { x0 = Math.min(x0, x - r); x1 = Math.max(x1, x + r); y0 = Math.min(y0, y - r); y1 = Math.max(y1, y + r); };
-    for (const f of frames) for (let v = 0; v < n; v++) grow(f[2 + 4 * v], f[3 + 4 * v], 0);
+    for (const r of run.runs) for (const f of r.frames) for (let v = 0; v < n; v++) grow(f[2 + 4 * v], f[3 + 4 * v], 0);
     for (const o of run.obstacles) {
       if (o.c) grow(o.c[0], o.c[1], o.r);
       else for (let k = 0; k < o.p.length; k += 2) grow(o.p[k], o.p[k + 1], 0);
@@ -117,6 +128,37 @@
     const gx = px(run.goal[0]), gy = py(run.goal[1]), g = 7 * dpr;
     c.strokeStyle = "#2b9348"; c.lineWidth = 2 * dpr;
     c.beginPath(); c.moveTo(gx - g, gy - g); c.lineTo(gx + g, gy + g); c.moveTo(gx - g, gy + g); c.lineTo(gx + g, gy - g); c.stroke();
+    // The other runs up to the same time, dashed, their vehicles hollow.
+    if (overlay.checked) {
+      run.runs.forEach((r, ri) => {
+        if (r === cur || !r.frames.length) return;
+        const k = frameIn(r.frames, frames[index][0]);
+        c.setLineDash([5 * dpr, 4 * dpr]);
+        c.strokeStyle = RUN_COLORS[ri % RUN_COLORS.length];
+        c.globalAlpha = 0.6;
+        c.lineWidth = 1.2 * dpr;
+        for (let v = 0; v < n; v++) {
+          c.beginPath();
+          for (let j = 0; j <= k; j++) {
+            const s = atIn(r.frames, j, v);
+            if (j === 0) c.moveTo(px(s.x), py(s.y)); else c.lineTo(px(s.x), py(s.y));
+          }
+          c.stroke();
+        }
+        c.setLineDash([]);
+        for (let v = 0; v < n; v++) {
+          const s = atIn(r.frames, k, v);
+          c.beginPath(); c.arc(px(s.x), py(s.y), 4 * dpr, 0, 2 * Math.PI); c.stroke();
+        }
+        const s0 = atIn(r.frames, k, 0);
+        c.globalAlpha = 1;
+        c.fillStyle = RUN_COLORS[ri % RUN_COLORS.length];
+        c.textAlign = "left";
+        c.fillText(r.algorithm, px(s0.x) + 8 * dpr, py(s0.y) + 12 * dpr);
+        c.textAlign = "center";
+      });
+      c.globalAlpha = 1;
+    }
     // Trails up to the frame shown.
     for (let v = 0; v < n; v++) {
       c.beginPath();
@@ -131,7 +173,7 @@
       c.globalAlpha = 1;
     }
     // Where the leader was at each formation switch already made.
-    for (const [t, formation] of run.switches) {
+    for (const [t, formation] of cur.switches) {
       const k = frameAt(t);
       if (k > index) continue;
       const s = at(k, 0);
@@ -162,7 +204,7 @@
       c.fillText(String(v), px(s.x), py(s.y) - B - 6 * dpr);
     }
     // Where the run ended badly, once the slider is there.
-    const out = run.outcome;
+    const out = cur.outcome;
     if (out && out.vehicle !== null && out.kind !== "reached" && frames[index][0] >= out.time - 1e-9) {
       const s = at(index, out.vehicle), r = 9 * dpr;
       c.strokeStyle = "#d00000"; c.lineWidth = 3 * dpr;
@@ -180,9 +222,14 @@
     c.setTransform(1, 0, 0, 1, 0, 0);
     c.fillStyle = "#fff"; c.fillRect(0, 0, w, h);
     if (!frames.length) return;
-    const t0 = frames[0][0], t1 = Math.max(frames[last][0], t0 + 1e-9);
-    let dmax = 0;
-    for (const f of frames) if (f[1] !== null) dmax = Math.max(dmax, f[1]);
+    let t0 = Infinity, t1 = -Infinity, dmax = 0;
+    for (const r of run.runs) {
+      if (!r.frames.length) continue;
+      t0 = Math.min(t0, r.frames[0][0]);
+      t1 = Math.max(t1, r.frames[r.frames.length - 1][0]);
+      for (const f of r.frames) if (f[1] !== null) dmax = Math.max(dmax, f[1]);
+    }
+    t1 = Math.max(t1, t0 + 1e-9);
     dmax = dmax > 0 ? dmax * 1.1 : 1;
     const X = (t) => left + (w - left - right) * (t - t0) / (t1 - t0);
     const Y = (d) => h - bottom - (h - top - bottom) * d / dmax;
@@ -195,25 +242,50 @@
     c.fillText(t0.toFixed(0) + " s", left, h - bottom + 4 * dpr);
     c.fillText(t1.toFixed(0) + " s", w - right - 12 * dpr, h - bottom + 4 * dpr);
     c.setLineDash([4 * dpr, 3 * dpr]); c.strokeStyle = "#ffb703";
-    for (const [t] of run.switches) { c.beginPath(); c.moveTo(X(t), top); c.lineTo(X(t), h - bottom); c.stroke(); }
+    for (const [t] of cur.switches) { c.beginPath(); c.moveTo(X(t), top); c.lineTo(X(t), h - bottom); c.stroke(); }
     c.setLineDash([]);
-    c.strokeStyle = "#1d3557"; c.lineWidth = 1.5 * dpr; c.beginPath();
-    let pen = false;
-    for (const f of frames) {
-      if (f[1] === null) { pen = false; continue; }
-      if (pen) c.lineTo(X(f[0]), Y(f[1])); else c.moveTo(X(f[0]), Y(f[1]));
-      pen = true;
+    // The run shown last, on top, and bolder.
+    const order = run.runs.map((r, ri) => ri).filter((ri) => run.runs[ri] !== cur);
+    order.push(run.runs.indexOf(cur));
+    for (const ri of order) {
+      const r = run.runs[ri], mine = r === cur;
+      c.strokeStyle = RUN_COLORS[ri % RUN_COLORS.length];
+      c.globalAlpha = mine ? 1 : 0.5;
+      c.lineWidth = (mine ? 1.8 : 1) * dpr;
+      c.beginPath();
+      let pen = false;
+      for (const f of r.frames) {
+        if (f[1] === null) { pen = false; continue; }
+        if (pen) c.lineTo(X(f[0]), Y(f[1])); else c.moveTo(X(f[0]), Y(f[1]));
+        pen = true;
+      }
+      c.stroke();
     }
-    c.stroke();
+    c.globalAlpha = 1;
     c.strokeStyle = "#d62828"; c.lineWidth = 1.5 * dpr;
     const tx = X(frames[index][0]);
     c.beginPath(); c.moveTo(tx, top); c.lineTo(tx, h - bottom); c.stroke();
   }
 
-  function frameAt(t) {
-    let lo = 0, hi = last;
-    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (frames[mid][0] <= t) lo = mid; else hi = mid - 1; }
+  // The last frame of `fs` at or before `t` (the first if none is).
+  function frameIn(fs, t) {
+    let lo = 0, hi = fs.length - 1;
+    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (fs[mid][0] <= t) lo = mid; else hi = mid - 1; }
     return lo;
+  }
+  const frameAt = (t) => frameIn(frames, t);
+
+  // Shows the run of `algorithm` at the time shown now.
+  function useRun(algorithm) {
+    const r = run.runs.find((x) => x.algorithm === algorithm);
+    if (!r || r === cur || !r.frames.length) return;
+    const t = frames.length ? frames[index][0] : 0;
+    cur = r; frames = r.frames; last = frames.length - 1;
+    slider.max = String(Math.max(last, 0));
+    runSelect.value = r.algorithm;
+    $("detail").textContent = r.detail;
+    index = frameAt(t);
+    show(index);
   }
 
   function draw() {
@@ -261,6 +333,8 @@
   $("forward").addEventListener("click", () => { setPlaying(false); show(index + 1); });
   $("fit").addEventListener("click", () => { fit(); draw(); });
   slider.addEventListener("input", () => show(Number(slider.value)));
+  runSelect.addEventListener("change", () => useRun(runSelect.value));
+  overlay.addEventListener("change", () => draw());
   vehicleSelect.addEventListener("change", () => select(Number(vehicleSelect.value)));
   window.addEventListener("keydown", (e) => {
     if (e.target && e.target.tagName === "SELECT") return;
@@ -292,21 +366,26 @@
   // The address's time and vehicle, if given (on opening, and when the address changes).
   function follow(start) {
     const hash = new URLSearchParams(window.location.hash.slice(1));
+    if (hash.has("run")) useRun(hash.get("run"));
     if (hash.has("v")) select(Number(hash.get("v")));
     if (hash.has("t") && frames.length) show(frameAt(Number(hash.get("t"))));
     else if (start) show(0);
   }
+  slider.max = String(Math.max(last, 0));
+  $("detail").textContent = cur.detail;
   resize();
   fit();
   follow(true);
   window.addEventListener("hashchange", () => { setPlaying(false); follow(false); });
   // For scripts driving the page (the browser test): what is shown, and how to change it.
   window.replay = {
-    frames: frames.length,
+    get frames() { return frames.length; },
     frame: () => index,
     time: () => (frames.length ? frames[index][0] : 0),
     selected: () => selected,
     playing: () => playing,
+    run: () => cur.algorithm,
+    useRun,
     // Where vehicle `v` is drawn in the frame shown, in canvas pixels.
     canvasPoint: (v) => { const s = at(index, v); return [px(s.x), py(s.y)]; },
     show, select,

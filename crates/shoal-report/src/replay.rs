@@ -34,32 +34,51 @@ pub fn replay_html(
     algorithm: &str,
     detail: &str,
 ) -> String {
+    comparison_html(
+        scenario,
+        &[ReplayRun {
+            algorithm,
+            recording,
+            detail,
+        }],
+    )
+}
+
+/// One run of a replay page: the algorithm's name, its recording and its outcome's sentence.
+#[derive(Debug, Clone, Copy)]
+pub struct ReplayRun<'a> {
+    /// The algorithm, as the command line names it.
+    pub algorithm: &'a str,
+    /// What it did.
+    pub recording: &'a Recording,
+    /// How it ended (metrics.json `outcome_detail`).
+    pub detail: &'a str,
+}
+
+/// The page of several algorithms' runs of `scenario` (`shoal compare`'s `comparison.html`):
+/// one shown, chosen with a selector, the others overlaid, dashed, at the same time.
+pub fn comparison_html(scenario: &Scenario, runs: &[ReplayRun<'_>]) -> String {
     // `<` occurs only inside the JSON's strings, where `\u003c` reads the same: nothing in a
     // name can end the script element early.
-    let data = replay_json(scenario, recording, algorithm, detail).replace('<', "\\u003c");
+    let data = replay_json(scenario, runs).replace('<', "\\u003c");
+    let algorithms: Vec<&str> = runs.iter().map(|r| r.algorithm).collect();
     PAGE.replace(
         "<!--TITLE-->",
-        &html_text(&format!("{} — {algorithm}", scenario.name)),
+        &html_text(&format!("{} — {}", scenario.name, algorithms.join(", "))),
     )
     .replace("/*SCRIPT*/", SCRIPT)
     .replace("/*DATA*/", &data)
 }
 
-/// The run as the replay reads it (see `replay.js` for the field names).
-fn replay_json(
-    scenario: &Scenario,
-    recording: &Recording,
-    algorithm: &str,
-    detail: &str,
-) -> String {
-    let mut s = String::with_capacity(64 * recording.frames.len() * scenario.vehicles.len());
+/// The runs as the replay reads them (see `replay.js` for the field names).
+fn replay_json(scenario: &Scenario, runs: &[ReplayRun<'_>]) -> String {
+    let frames: usize = runs.iter().map(|r| r.recording.frames.len()).sum();
+    let mut s = String::with_capacity(64 * frames * scenario.vehicles.len());
     let hull = scenario.model.hull();
     let _ = write!(
         s,
-        "{{\"name\":{},\"algorithm\":{},\"detail\":{},\"goal\":[{},{}],\"hull\":[{},{}],",
+        "{{\"name\":{},\"goal\":[{},{}],\"hull\":[{},{}],",
         json_text(&scenario.name),
-        json_text(algorithm),
-        json_text(detail),
         m(scenario.goal.x),
         m(scenario.goal.y),
         m(hull.length),
@@ -111,8 +130,28 @@ fn replay_json(
             }
         }
     }
+    s.push_str("],\"runs\":[");
+    for (i, run) in runs.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        let _ = write!(
+            s,
+            "{{\"algorithm\":{},\"detail\":{},",
+            json_text(run.algorithm),
+            json_text(run.detail)
+        );
+        run_json(&mut s, run.recording);
+        s.push('}');
+    }
+    s.push_str("]}");
+    s
+}
+
+/// One run's frames, switches and outcome, as fields of its object.
+fn run_json(s: &mut String, recording: &Recording) {
     // Frames: time, δ (or null), then x, y, heading, behaviour per vehicle.
-    s.push_str("],\"frames\":[");
+    s.push_str("\"frames\":[");
     for (i, frame) in recording.frames.iter().enumerate() {
         if i > 0 {
             s.push(',');
@@ -155,8 +194,6 @@ fn replay_json(
     }
     s.push_str("],\"outcome\":");
     s.push_str(&outcome_json(recording));
-    s.push('}');
-    s
 }
 
 /// The outcome: its name, when, and for a run that ended at a vehicle (a contact, a trap, a

@@ -12,6 +12,33 @@ fn data(page: &str) -> serde_json::Value {
     serde_json::from_str(&page[start..end]).expect("the data is JSON")
 }
 
+/// A comparison holds every run, in the order given, over the one scene.
+#[test]
+fn a_comparison_holds_each_run() {
+    let run = single();
+    let runs = [
+        shoal_report::ReplayRun {
+            algorithm: "proposed",
+            recording: &run.recording,
+            detail: "first",
+        },
+        shoal_report::ReplayRun {
+            algorithm: "mine",
+            recording: &run.recording,
+            detail: "second",
+        },
+    ];
+    let d = data(&shoal_report::comparison_html(&run.scenario, &runs));
+    let listed = d["runs"].as_array().unwrap();
+    assert_eq!(listed.len(), 2);
+    assert_eq!(listed[1]["algorithm"], "mine");
+    assert_eq!(listed[1]["detail"], "second");
+    assert_eq!(
+        listed[1]["frames"].as_array().unwrap().len(),
+        run.recording.frames.len()
+    );
+}
+
 #[test]
 fn the_page_holds_the_run_frame_for_frame() {
     for run in [group(), single()] {
@@ -23,7 +50,7 @@ fn the_page_holds_the_run_frame_for_frame() {
         );
         let d = data(&page);
         let n = run.scenario.vehicles.len();
-        let frames = d["frames"].as_array().unwrap();
+        let frames = d["runs"][0]["frames"].as_array().unwrap();
         assert_eq!(frames.len(), run.recording.frames.len());
         for (f, frame) in frames.iter().zip(&run.recording.frames) {
             let f = f.as_array().unwrap();
@@ -41,9 +68,12 @@ fn the_page_holds_the_run_frame_for_frame() {
             run.scenario.world.obstacles().len()
         );
         assert_eq!(d["vehicles"].as_array().unwrap().len(), n);
-        assert_eq!(d["outcome"]["kind"], run.metrics.outcome.as_str());
+        assert_eq!(
+            d["runs"][0]["outcome"]["kind"],
+            run.metrics.outcome.as_str()
+        );
         // A name with markup in it stays text: it neither ends the data early nor becomes markup.
-        assert_eq!(d["detail"], "a <detail> & more");
+        assert_eq!(d["runs"][0]["detail"], "a <detail> & more");
         assert_eq!(page.matches("</script>").count(), 2);
         // Nothing to fetch: no address outside the page.
         assert!(!page.contains("http://") && !page.contains("https://"));
