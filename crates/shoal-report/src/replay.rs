@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use shoal_sim::{Outcome, Recording, Scenario};
+use shoal_sim::{Recording, Scenario};
 
 use shoal_geom::ObstacleShape;
 
@@ -202,24 +202,7 @@ fn outcome_json(recording: &Recording) -> String {
     let Some(outcome) = recording.outcome else {
         return "null".to_string();
     };
-    let (time, vehicle) = match outcome {
-        Outcome::Reached { time_s } | Outcome::AllLost { time_s } | Outcome::Timeout { time_s } => {
-            (time_s, None)
-        }
-        Outcome::Collision {
-            time_s, vehicle, ..
-        }
-        | Outcome::NoAdmissibleHeading { time_s, vehicle }
-        | Outcome::Stuck {
-            time_s, vehicle, ..
-        }
-        | Outcome::Failed {
-            time_s, vehicle, ..
-        }
-        | Outcome::NumericalFailure {
-            time_s, vehicle, ..
-        } => (time_s, Some(vehicle)),
-    };
+    let (time, vehicle) = (outcome.time_s(), outcome.vehicle());
     format!(
         "{{\"kind\":{},\"time\":{},\"vehicle\":{}}}",
         json_text(outcome.name()),

@@ -165,6 +165,66 @@ fn draw_obstacles(chart: &mut Chart<'_, '_>, scenario: &Scenario) -> DrawResult 
     Ok(())
 }
 
+/// Each obstacle's number (as the messages and world.json number it) at its centre, where the
+/// obstacle is drawn wide enough to hold it: in a field of small cylinders the numbers would
+/// hide the obstacles.
+fn draw_obstacle_numbers(
+    root: &Area<'_>,
+    chart: &Chart<'_, '_>,
+    scenario: &Scenario,
+) -> DrawResult {
+    let area = chart.plotting_area().get_pixel_range();
+    for (id, obstacle) in scenario.world.obstacles().iter().enumerate() {
+        let (min, max) = obstacle.bounds();
+        let (a, b) = (pixel(chart, min), pixel(chart, max));
+        let label = id.to_string();
+        let wide =
+            (b.0 - a.0).abs() >= 8 + draw::text_width(&label, 10.0) && (a.1 - b.1).abs() >= 14;
+        let at = pixel(chart, (min + max) * 0.5);
+        if wide && area.0.contains(&at.0) && area.1.contains(&at.1) {
+            root.draw(&Text::new(
+                label,
+                at,
+                draw::text(10.0, &style::INK, HPos::Center),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
+/// Where a run that ended at a vehicle (a contact, a trap, a pilot's failure) ended: a ring
+/// round that vehicle's last position and the outcome's name.
+fn draw_end(root: &Area<'_>, chart: &Chart<'_, '_>, recording: &Recording) -> DrawResult {
+    let Some(vehicle) = recording.outcome.and_then(|o| o.vehicle()) else {
+        return Ok(());
+    };
+    let Some(p) = recording
+        .frames
+        .last()
+        .and_then(|f| f.vehicles.iter().find(|v| v.id == vehicle))
+        .map(|v| v.pose.position)
+        .filter(|p| p.is_finite())
+    else {
+        return Ok(());
+    };
+    let at = pixel(chart, p);
+    root.draw(&Circle::new(at, 9, style::GOAL.stroke_width(3)))?;
+    let name = recording.outcome.map(|o| o.name()).unwrap_or_default();
+    let label = format!("{} (vehicle {vehicle})", name.replace('_', " "));
+    let right = chart.plotting_area().get_pixel_range().0.end;
+    let (x, h) = if at.0 + 14 + draw::text_width(&label, 12.0) < right {
+        (at.0 + 13, HPos::Left)
+    } else {
+        (at.0 - 13, HPos::Right)
+    };
+    root.draw(&Text::new(
+        label,
+        (x, at.1 + 14),
+        draw::text(12.0, &style::GOAL, h),
+    ))?;
+    Ok(())
+}
+
 fn pixel(chart: &Chart<'_, '_>, p: DVec2) -> (i32, i32) {
     chart.backend_coord(&(p.x, p.y))
 }
@@ -234,6 +294,17 @@ fn draw_snapshots(
                     style::vehicle(v.id),
                 )?;
             }
+        }
+        // The snapshot's time, beside the leader.
+        if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0)
+            && leader.pose.position.is_finite()
+        {
+            let at = pixel(chart, leader.pose.position);
+            root.draw(&Text::new(
+                format!("{} s", fixed(frame.time_s, 0)),
+                (at.0, at.1 - 12),
+                draw::text(10.0, &style::INK, HPos::Center),
+            ))?;
         }
     }
     Ok(())
@@ -369,9 +440,11 @@ pub fn scene_svg(scenario: &Scenario, recording: &Recording, options: &SceneOpti
                 style::vehicle(id).stroke_width(2),
             ))?;
         }
+        draw_obstacle_numbers(root, &chart, scenario)?;
         draw_snapshots(root, &chart, recording, options.snapshot_every_s)?;
         draw_starts_and_goal(root, &chart, scenario)?;
         draw_switches(root, &chart, recording)?;
+        draw_end(root, &chart, recording)?;
         draw::legend_column(&legend_area, (8, MARGIN as i32), &legend)?;
         Ok(())
     })
@@ -463,7 +536,11 @@ pub fn comparison_svg(scenario: &Scenario, runs: &[(String, Recording)]) -> Stri
                 color.stroke_width(3),
             ))?;
         }
+        draw_obstacle_numbers(root, &chart, scenario)?;
         draw_starts_and_goal(root, &chart, scenario)?;
+        for (_, recording) in runs {
+            draw_end(root, &chart, recording)?;
+        }
         draw::legend_column(&legend_area, (8, MARGIN as i32), &legend)?;
         Ok(())
     })

@@ -148,6 +148,19 @@ impl Outcome {
             | Self::Timeout { time_s } => time_s,
         }
     }
+
+    /// The vehicle the run ended at (a contact, a trap, a pilot's failure, a diverged state),
+    /// if it ended at one.
+    pub fn vehicle(&self) -> Option<usize> {
+        match *self {
+            Self::Collision { vehicle, .. }
+            | Self::NoAdmissibleHeading { vehicle, .. }
+            | Self::Stuck { vehicle, .. }
+            | Self::Failed { vehicle, .. }
+            | Self::NumericalFailure { vehicle, .. } => Some(vehicle),
+            Self::Reached { .. } | Self::AllLost { .. } | Self::Timeout { .. } => None,
+        }
+    }
 }
 
 /// No vehicle of the workspace goes faster than this through the water or over ground, m/s,

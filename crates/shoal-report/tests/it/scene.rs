@@ -214,3 +214,36 @@ fn font_sizes_are_short_numbers() {
         assert!(value.len() <= 4, "font-size {value}");
     }
 }
+
+/// Obstacles carry their numbers where they are drawn wide enough, snapshots their times, and
+/// a run that ended at a vehicle says so where it happened.
+#[test]
+fn obstacles_snapshots_and_a_bad_end_are_labelled() {
+    let run = single();
+    let svg = scene_svg(&run.scenario, &run.recording, &options());
+    let labels = texts(&svg);
+    for id in ["0", "1"] {
+        assert!(labels.iter().any(|t| t == id), "obstacle {id} unnumbered");
+    }
+    assert!(
+        labels.iter().any(|t| t == "0 s"),
+        "the first snapshot's time"
+    );
+    assert!(labels.iter().any(|t| t == "30 s"));
+    assert!(!labels.iter().any(|t| t.contains("(vehicle")), "it reached");
+    // The same run, ended by a contact of vehicle 0 where it last was.
+    let mut crashed = run.recording.clone();
+    crashed.outcome = Some(shoal_sim::Outcome::Collision {
+        time_s: crashed.frames.last().unwrap().time_s,
+        vehicle: 0,
+        with: shoal_sim::Contact::Obstacle(0),
+    });
+    let svg = scene_svg(&run.scenario, &crashed, &options());
+    assert!(
+        texts(&svg).iter().any(|t| t == "collision (vehicle 0)"),
+        "{:?}",
+        texts(&svg)
+    );
+    let svg = comparison_svg(&run.scenario, &[("proposed".to_string(), crashed)]);
+    assert!(texts(&svg).iter().any(|t| t == "collision (vehicle 0)"));
+}
