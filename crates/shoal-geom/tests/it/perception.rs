@@ -110,6 +110,21 @@ fn bad_perception_parameters_are_refused() {
         ..PerceptionConfig::default()
     };
     assert!(HullMemory::new(bad).is_err());
+    // The incidence limit is an angle strictly between 0 and 90 degrees.
+    for min_incidence in [0.0, -0.2, std::f64::consts::FRAC_PI_2, 2.0] {
+        let bad = PerceptionConfig {
+            min_incidence,
+            ..PerceptionConfig::default()
+        };
+        assert!(HullMemory::new(bad).is_err(), "{min_incidence}");
+    }
+    for min_incidence in [1e-3, 0.3, std::f64::consts::FRAC_PI_2 - 1e-3] {
+        let good = PerceptionConfig {
+            min_incidence,
+            ..PerceptionConfig::default()
+        };
+        assert!(HullMemory::new(good).is_ok(), "{min_incidence}");
+    }
 }
 
 #[test]
