@@ -274,6 +274,9 @@ fn draw_snapshots(
     recording: &Recording,
     every_s: f64,
 ) -> DrawResult {
+    // Where snapshot times were written, in pixels: a time is left out where it would run
+    // into an earlier one (a group that stood still, a long thin scene drawn small).
+    let mut labelled: Vec<(i32, i32)> = Vec::new();
     for frame in snapshot_frames(&recording.frames, every_s) {
         let line = style::formation(&frame.formation.map(style::kind_name).unwrap_or_default());
         if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0) {
@@ -295,16 +298,24 @@ fn draw_snapshots(
                 )?;
             }
         }
-        // The snapshot's time, beside the leader.
+        // The snapshot's time, below the leader (switches are labelled above it).
         if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0)
             && leader.pose.position.is_finite()
         {
             let at = pixel(chart, leader.pose.position);
-            root.draw(&Text::new(
-                format!("{} s", fixed(frame.time_s, 0)),
-                (at.0, at.1 - 12),
-                draw::text(10.0, &style::INK, HPos::Center),
-            ))?;
+            let label = format!("{} s", fixed(frame.time_s, 0));
+            let room = draw::text_width(&label, 10.0) + 8;
+            if labelled
+                .iter()
+                .all(|p| (p.0 - at.0).abs() >= room || (p.1 - at.1).abs() >= 14)
+            {
+                labelled.push(at);
+                root.draw(&Text::new(
+                    label,
+                    (at.0, at.1 + 12),
+                    draw::text(10.0, &style::INK, HPos::Center),
+                ))?;
+            }
         }
     }
     Ok(())
