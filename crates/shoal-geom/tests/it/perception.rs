@@ -2,7 +2,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use shoal_geom::{
     DVec2, HullMemory, Obstacle, PerceptionConfig, Pose, Sonar, SonarConfig, VehicleHull, World,
-    cluster_hulls,
+    cluster_hulls, cluster_hulls_excluding,
 };
 
 fn sonar() -> Sonar {
@@ -242,4 +242,112 @@ fn a_wall_passed_alongside_is_remembered_whole() {
             (a.min(y), b.max(y))
         });
     assert!(hi - lo > 40.0, "remembered only y in [{lo:.1}, {hi:.1}]");
+}
+
+/// Two returns link into one obstacle within the link distance, or, on neighbouring beams,
+/// within the adaptive breakpoint (the spacing a surface at the incidence limit gives at that
+/// range); never farther apart, and not adaptively across a beam that saw between them.
+#[test]
+fn returns_link_within_the_link_distance_or_on_neighbouring_beams_the_breakpoint() {
+    let sonar = Sonar::new(SonarConfig {
+        max_range: 150.0,
+        ..SonarConfig::default()
+    })
+    .unwrap();
+    let bearings = sonar.beam_bearings().to_vec();
+    let config = PerceptionConfig::default();
+    const SPECK: f64 = 0.05;
+    // The hulls of one ping of two specks whose returns are on beams `a` < `b` at ranges `ha`
+    // and `hb` (a beam through a speck's centre returns from its near side).
+    let pieces = |a: usize, ha: f64, b: usize, hb: f64| {
+        let speck = |j: usize, h: f64| {
+            let r = h + SPECK;
+            Obstacle::circle(
+                DVec2::new(r * bearings[j].cos(), r * bearings[j].sin()),
+                SPECK,
+            )
+            .unwrap()
+        };
+        let world = World::new(vec![speck(a, ha), speck(b, hb)]);
+        let scan = sonar.scan(
+            &world,
+            &[],
+            &Pose::default(),
+            &mut ChaCha8Rng::seed_from_u64(0),
+        );
+        let beams: Vec<usize> = scan.hits.iter().map(|h| h.beam).collect();
+        assert_eq!(beams, vec![a, b]);
+        let d = scan.hits[0]
+            .point_in_world
+            .distance(scan.hits[1].point_in_world);
+        (cluster_hulls(&scan, &config).len(), d)
+    };
+    let k = 90;
+    let w = bearings[k] - bearings[k + 1];
+    let link = config.link_distance;
+    // Four beams apart, at one range, a little beyond the link distance: two obstacles.
+    let h = 1.027 * link / (2.0 * (2.0 * w).sin());
+    let (n, d) = pieces(k, h, k + 4, h);
+    assert!(d > link && d < 1.05 * link, "{d}");
+    assert_eq!(n, 2, "{d} m apart across three beams that saw nothing");
+    // ... and a little within it: one.
+    let h = 0.97 * link / (2.0 * (2.0 * w).sin());
+    assert_eq!(pieces(k, h, k + 4, h).0, 1);
+    // Neighbouring beams far out: the breakpoint grows with the range of the first return.
+    let h1 = 100.0;
+    let adaptive = h1 * w.sin() / (config.min_incidence - w).sin();
+    assert!(adaptive > 1.4 * link, "{adaptive}");
+    let second = |d: f64| h1 * w.cos() + (d * d - (h1 * w.sin()).powi(2)).sqrt();
+    let (n, d) = pieces(k, h1, k + 1, second(0.95 * adaptive));
+    assert!(d > link, "{d}");
+    assert_eq!(
+        n, 1,
+        "{d} m apart on neighbouring beams, within {adaptive} m"
+    );
+    let (n, d) = pieces(k, h1, k + 1, second(1.15 * adaptive));
+    assert_eq!(
+        n, 2,
+        "{d} m apart on neighbouring beams, beyond {adaptive} m"
+    );
+    // The same spacing across a beam that saw between them is not linked adaptively.
+    let (n, d) = pieces(k, h1, k + 2, second(0.95 * adaptive));
+    assert!(d > link, "{d}");
+    assert_eq!(n, 2, "{d} m apart across a beam that saw nothing");
+}
+
+/// Returns within the masking radius of a known vehicle's place are left out of the obstacles,
+/// and only those: one just outside it still makes an obstacle.
+#[test]
+fn returns_near_a_known_vehicle_are_masked_and_only_those() {
+    let world = World::new(vec![Obstacle::circle(DVec2::new(30.0, 0.0), 2.0).unwrap()]);
+    let scan = sonar().scan(
+        &world,
+        &[],
+        &Pose::default(),
+        &mut ChaCha8Rng::seed_from_u64(0),
+    );
+    let config = PerceptionConfig::default();
+    assert_eq!(cluster_hulls(&scan, &config).len(), 1);
+    // The nearest return is at 28 m; every return lies within 2.9 m of (29, 0).
+    let near = DVec2::new(29.0, 0.0);
+    let farthest = scan
+        .hits
+        .iter()
+        .map(|h| h.point_in_world.distance(near))
+        .fold(0.0, f64::max);
+    assert!(farthest < 2.9, "{farthest}");
+    assert!(cluster_hulls_excluding(&scan, &config, &[near], 3.0).is_empty());
+    // Masked from farther off, 6 m away with a 4.5 m radius: none of them is within it.
+    let far = DVec2::new(22.0, 0.0);
+    let nearest = scan
+        .hits
+        .iter()
+        .map(|h| h.point_in_world.distance(far))
+        .fold(f64::INFINITY, f64::min);
+    assert!(nearest > 4.5 && nearest < 6.5, "{nearest}");
+    assert_eq!(
+        cluster_hulls_excluding(&scan, &config, &[far], 4.5).len(),
+        1
+    );
+    assert!(cluster_hulls_excluding(&scan, &config, &[far], nearest + 4.0).is_empty());
 }
