@@ -93,6 +93,17 @@ pub enum BehaviorKind {
 }
 
 impl BehaviorKind {
+    /// Every behaviour, in declaration order.
+    pub const ALL: [BehaviorKind; 7] = [
+        Self::MoveToGoal,
+        Self::AvoidObstacle,
+        Self::Keep,
+        Self::Follow,
+        Self::Reform,
+        Self::Hold,
+        Self::Other,
+    ];
+
     /// A short lower-case name for tables and CSV files.
     pub fn name(self) -> &'static str {
         match self {

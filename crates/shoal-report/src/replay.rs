@@ -2,8 +2,9 @@
 //! file): the run's data as a compact JSON object, and a small script that draws it on a canvas
 //! with a time slider, play and pause, speed, steps, pan and zoom, and δ against time below.
 
-use std::fmt::Write;
-
+use serde::Serialize;
+use serde_json::Value;
+use shoal_sim::shoal_behavior::BehaviorKind;
 use shoal_sim::{Recording, Scenario};
 
 use shoal_geom::ObstacleShape;
@@ -13,17 +14,8 @@ use shoal_geom::ObstacleShape;
 const PAGE: &str = include_str!("replay.html");
 const SCRIPT: &str = include_str!("replay.js");
 
-/// Behaviours as the replay numbers them (their index), as trajectory.csv names them.
-const BEHAVIORS: [&str; 8] = [
-    "move_to_goal",
-    "avoid_obstacle",
-    "keep",
-    "follow",
-    "reform",
-    "hold",
-    "other",
-    "lost",
-];
+/// The name of the behaviour numbered [`BehaviorKind::ALL`]`.len()`: a vehicle lost.
+const LOST: &str = "lost";
 
 /// The replay page of one run of `algorithm` on `scenario`; `detail` is the outcome's sentence
 /// (metrics.json `outcome_detail`). Positions are written to the centimetre, headings to the
@@ -70,213 +62,167 @@ pub fn comparison_html(scenario: &Scenario, runs: &[ReplayRun<'_>]) -> String {
     .replace("/*DATA*/", &data)
 }
 
-/// The runs as the replay reads them (see `replay.js` for the field names).
-fn replay_json(scenario: &Scenario, runs: &[ReplayRun<'_>]) -> String {
-    let frames: usize = runs.iter().map(|r| r.recording.frames.len()).sum();
-    let mut s = String::with_capacity(64 * frames * scenario.vehicles.len());
-    let hull = scenario.model.hull();
-    let _ = write!(
-        s,
-        "{{\"name\":{},\"goal\":[{},{}],\"hull\":[{},{}],",
-        json_text(&scenario.name),
-        m(scenario.goal.x),
-        m(scenario.goal.y),
-        m(hull.length),
-        m(hull.beam),
-    );
-    s.push_str("\"behaviors\":[");
-    for (i, b) in BEHAVIORS.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        s.push_str(&json_text(b));
-    }
-    s.push_str("],\"vehicles\":[");
-    for (i, v) in scenario.vehicles.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(
-            s,
-            "{{\"id\":{},\"role\":{}}}",
-            v.id,
-            json_text(v.role.name())
-        );
-    }
-    s.push_str("],\"obstacles\":[");
-    for (id, obstacle) in scenario.world.obstacles().iter().enumerate() {
-        if id > 0 {
-            s.push(',');
-        }
-        match obstacle.shape() {
-            ObstacleShape::Circle { center, radius } => {
-                let _ = write!(
-                    s,
-                    "{{\"id\":{id},\"c\":[{},{}],\"r\":{}}}",
-                    m(center.x),
-                    m(center.y),
-                    m(*radius)
-                );
-            }
-            ObstacleShape::Rect { .. } | ObstacleShape::Polygon { .. } => {
-                let _ = write!(s, "{{\"id\":{id},\"p\":[");
-                for (k, p) in outline(obstacle.shape()).iter().enumerate() {
-                    if k > 0 {
-                        s.push(',');
-                    }
-                    let _ = write!(s, "{},{}", m(p.x), m(p.y));
-                }
-                s.push_str("]}");
-            }
-        }
-    }
-    s.push_str("],\"runs\":[");
-    for (i, run) in runs.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(
-            s,
-            "{{\"algorithm\":{},\"detail\":{},",
-            json_text(run.algorithm),
-            json_text(run.detail)
-        );
-        run_json(&mut s, run.recording);
-        s.push('}');
-    }
-    s.push_str("]}");
-    s
+/// The data of a page, as `replay.js` reads it (field by field in docs/outputs.md).
+#[derive(Serialize)]
+struct Page<'a> {
+    name: &'a str,
+    goal: [f64; 2],
+    hull: [f64; 2],
+    /// Behaviour names by number: [`BehaviorKind::ALL`]'s, then [`LOST`].
+    behaviors: Vec<&'static str>,
+    vehicles: Vec<PageVehicle>,
+    obstacles: Vec<PageObstacle>,
+    runs: Vec<PageRun<'a>>,
 }
 
-/// One run's frames, switches and outcome, as fields of its object.
-fn run_json(s: &mut String, recording: &Recording) {
-    // Frames: time, δ (or null), then x, y, heading, behaviour per vehicle.
-    s.push_str("\"frames\":[");
-    for (i, frame) in recording.frames.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(s, "[{},", m(frame.time_s));
-        match frame.delta {
-            Some(d) if d.is_finite() => s.push_str(&m(d)),
-            _ => s.push_str("null"),
-        }
-        for v in &frame.vehicles {
-            let behavior = if v.lost {
-                BEHAVIORS.len() - 1
-            } else {
-                BEHAVIORS
-                    .iter()
-                    .position(|b| *b == v.behavior.name())
-                    .unwrap_or(BEHAVIORS.len() - 2)
-            };
-            let _ = write!(
-                s,
-                ",{},{},{},{behavior}",
-                m(v.pose.position.x),
-                m(v.pose.position.y),
-                rad(v.pose.heading)
-            );
-        }
-        s.push(']');
-    }
-    s.push_str("],\"switches\":[");
-    for (i, sw) in recording.switches.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(
-            s,
-            "[{},{}]",
-            m(sw.time_s),
-            json_text(&format!("{:?}", sw.to).to_lowercase())
-        );
-    }
-    s.push_str("],\"outcome\":");
-    s.push_str(&outcome_json(recording));
+#[derive(Serialize)]
+struct PageVehicle {
+    id: usize,
+    role: &'static str,
 }
 
-/// The outcome: its name, when, and for a run that ended at a vehicle (a contact, a trap, a
+/// A cylinder as its centre and radius, any other obstacle as its outline (`[x0, y0, x1, ...]`).
+#[derive(Serialize)]
+#[serde(untagged)]
+enum PageObstacle {
+    Circle { id: usize, c: [f64; 2], r: f64 },
+    Outline { id: usize, p: Vec<f64> },
+}
+
+#[derive(Serialize)]
+struct PageRun<'a> {
+    algorithm: &'a str,
+    detail: &'a str,
+    /// Per frame: time, δ (or null), then x, y, heading and behaviour number per vehicle.
+    frames: Vec<Vec<Value>>,
+    /// `[t, formation]` at each formation change the leader commanded.
+    switches: Vec<(f64, String)>,
+    outcome: Option<PageOutcome>,
+}
+
+/// How a run ended: its name, when, and for a run that ended at a vehicle (a contact, a trap, a
 /// failure) which one, so the replay marks where it happened.
-fn outcome_json(recording: &Recording) -> String {
-    let Some(outcome) = recording.outcome else {
-        return "null".to_string();
+#[derive(Serialize)]
+struct PageOutcome {
+    kind: &'static str,
+    time: Option<f64>,
+    vehicle: Option<usize>,
+}
+
+/// The runs as the replay reads them.
+fn replay_json(scenario: &Scenario, runs: &[ReplayRun<'_>]) -> String {
+    let hull = scenario.model.hull();
+    let page = Page {
+        name: &scenario.name,
+        goal: [m(scenario.goal.x), m(scenario.goal.y)],
+        hull: [m(hull.length), m(hull.beam)],
+        behaviors: BehaviorKind::ALL
+            .iter()
+            .map(|b| b.name())
+            .chain(std::iter::once(LOST))
+            .collect(),
+        vehicles: scenario
+            .vehicles
+            .iter()
+            .map(|v| PageVehicle {
+                id: v.id,
+                role: v.role.name(),
+            })
+            .collect(),
+        obstacles: scenario
+            .world
+            .obstacles()
+            .iter()
+            .enumerate()
+            .map(|(id, obstacle)| match obstacle.shape() {
+                ObstacleShape::Circle { center, radius } => PageObstacle::Circle {
+                    id,
+                    c: [m(center.x), m(center.y)],
+                    r: m(*radius),
+                },
+                _ => PageObstacle::Outline {
+                    id,
+                    p: obstacle
+                        .outline(0)
+                        .iter()
+                        .flat_map(|p| [m(p.x), m(p.y)])
+                        .collect(),
+                },
+            })
+            .collect(),
+        runs: runs
+            .iter()
+            .map(|run| PageRun {
+                algorithm: run.algorithm,
+                detail: run.detail,
+                frames: frames(run.recording),
+                switches: run
+                    .recording
+                    .switches
+                    .iter()
+                    .map(|sw| (m(sw.time_s), format!("{:?}", sw.to).to_lowercase()))
+                    .collect(),
+                outcome: run.recording.outcome.map(|o| PageOutcome {
+                    kind: o.name(),
+                    time: o.time_s().is_finite().then(|| m(o.time_s())),
+                    vehicle: o.vehicle(),
+                }),
+            })
+            .collect(),
     };
-    let (time, vehicle) = (outcome.time_s(), outcome.vehicle());
-    format!(
-        "{{\"kind\":{},\"time\":{},\"vehicle\":{}}}",
-        json_text(outcome.name()),
-        if time.is_finite() {
-            m(time)
-        } else {
-            "null".into()
-        },
-        vehicle.map_or("null".to_string(), |v| v.to_string())
-    )
+    // Every number is finite (`m`, `rad`), so the data always serialises.
+    serde_json::to_string(&page).unwrap_or_else(|_| "null".to_string())
 }
 
-/// A rectangle's corners or a polygon's vertices.
-fn outline(shape: &ObstacleShape) -> Vec<shoal_geom::DVec2> {
-    match shape {
-        ObstacleShape::Circle { .. } => Vec::new(),
-        ObstacleShape::Rect {
-            center,
-            half_extents,
-            rotation,
-        } => {
-            let (ax, ay) = (
-                shoal_geom::heading_vector(*rotation) * half_extents.x,
-                shoal_geom::heading_vector(*rotation).perp() * half_extents.y,
+/// A run's frames: time, δ (or null), then x, y, heading and behaviour number per vehicle.
+fn frames(recording: &Recording) -> Vec<Vec<Value>> {
+    recording
+        .frames
+        .iter()
+        .map(|frame| {
+            let mut row = Vec::with_capacity(2 + 4 * frame.vehicles.len());
+            row.push(Value::from(m(frame.time_s)));
+            row.push(
+                frame
+                    .delta
+                    .filter(|d| d.is_finite())
+                    .map_or(Value::Null, |d| m(d).into()),
             );
-            vec![
-                *center + ax + ay,
-                *center - ax + ay,
-                *center - ax - ay,
-                *center + ax - ay,
-            ]
-        }
-        ObstacleShape::Polygon { vertices } => vertices.clone(),
-    }
+            for v in &frame.vehicles {
+                let behavior = if v.lost {
+                    BehaviorKind::ALL.len()
+                } else {
+                    BehaviorKind::ALL
+                        .iter()
+                        .position(|&b| b == v.behavior)
+                        .unwrap_or(BehaviorKind::ALL.len() - 1)
+                };
+                row.extend([
+                    Value::from(m(v.pose.position.x)),
+                    Value::from(m(v.pose.position.y)),
+                    Value::from(rad(v.pose.heading)),
+                    Value::from(behavior),
+                ]);
+            }
+            row
+        })
+        .collect()
 }
 
-/// Metres to the centimetre (a number JSON can read; non-finite as 0).
-fn m(x: f64) -> String {
-    if x.is_finite() {
-        let r = (x * 100.0).round() / 100.0;
-        // `-0` reads fine, but keep the text canonical.
-        if r == 0.0 { "0".into() } else { format!("{r}") }
-    } else {
-        "0".into()
-    }
+/// Metres to the centimetre (non-finite as 0; no negative zero).
+fn m(x: f64) -> f64 {
+    rounded(x, 100.0)
 }
 
 /// Radians to the milliradian.
-fn rad(x: f64) -> String {
-    if x.is_finite() {
-        let r = (x * 1000.0).round() / 1000.0;
-        if r == 0.0 { "0".into() } else { format!("{r}") }
-    } else {
-        "0".into()
-    }
+fn rad(x: f64) -> f64 {
+    rounded(x, 1000.0)
 }
 
-/// A JSON string literal.
-fn json_text(text: &str) -> String {
-    let mut s = String::with_capacity(text.len() + 2);
-    s.push('"');
-    for c in text.chars() {
-        match c {
-            '"' => s.push_str("\\\""),
-            '\\' => s.push_str("\\\\"),
-            '\n' => s.push_str("\\n"),
-            c if (c as u32) < 0x20 => {
-                let _ = write!(s, "\\u{:04x}", c as u32);
-            }
-            c => s.push(c),
-        }
-    }
-    s.push('"');
-    s
+/// `x` rounded to `1 / per`, finite, and 0 rather than -0.
+fn rounded(x: f64, per: f64) -> f64 {
+    let r = (x * per).round() / per;
+    if r.is_finite() && r != 0.0 { r } else { 0.0 }
 }
 
 /// Text for an HTML element's content.
