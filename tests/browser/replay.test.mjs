@@ -1,7 +1,8 @@
 // The replay page (`replay.html` of `shoal run`, `comparison.html` of `shoal compare`) in a real browser: Debian's headless
 // Chromium, driven by playwright-core. It loads from disk with no network and no console error;
-// it draws a scene; a later frame differs from the first where the vehicles moved; the slider,
-// the vehicle selector and play change what is drawn. Screenshots of each state are kept.
+// it draws a scene; a later frame differs from the first where the vehicles moved; the selected
+// vehicle's sonar fan is drawn ahead of it; the slider, the vehicle selector and play change what
+// is drawn. Screenshots of each state are kept.
 //
 //   node replay.test.mjs PATH/TO/replay.html [SCREENSHOT_DIR]
 //
@@ -102,6 +103,30 @@ try {
   check(await differsNear("first", "later", first.at) || travelled <= 20, "and where it was");
   await page.screenshot({ path: join(shotDir, "replay-later.png") });
 
+  // What the selected vehicle knew: its sonar fan, planner's sectors, command and perceived
+  // hulls, drawn for it alone, and gone when the box is cleared.
+  const hasMinds = await page.locator("#minds").isVisible();
+  if (hasMinds) {
+    const mind = await page.evaluate(() => window.replay.mind());
+    check(mind !== null && mind.v === 0 && mind.sectors > 0, `the fan of vehicle 0 is drawn at the later frame (${JSON.stringify(mind)})`);
+    const ahead = await page.evaluate(() => window.replay.mindPoint(20));
+    await page.locator("#mind").uncheck();
+    await keep("no-mind");
+    check((await differing("later", "no-mind")) > 500, "clearing \"what it knew\" takes the fan away");
+    check(await differsNear("later", "no-mind", ahead), "the fan lies ahead of the vehicle's sonar");
+    await page.locator("#mind").check();
+    // Zoomed in on the vehicle for the screenshot (the wheel zooms about the pointer), then back.
+    const box = await page.locator("#scene").boundingBox();
+    const dpr = await page.evaluate(() => window.devicePixelRatio || 1);
+    await page.mouse.move(box.x + moved.at[0] / dpr, box.y + moved.at[1] / dpr);
+    await page.mouse.wheel(0, -1200);
+    await page.waitForTimeout(100);
+    await page.screenshot({ path: join(shotDir, "replay-sonar.png") });
+    await page.locator("#fit").click();
+  } else {
+    console.log("note the page keeps no decisions (a sweep's): no fan to check");
+  }
+
   // Another vehicle selected: its outline and trail are drawn differently.
   const vehicles = await page.locator("#vehicle option").count();
   if (vehicles > 1) {
@@ -109,6 +134,10 @@ try {
     await keep("selected");
     check((await page.evaluate(() => window.replay.selected())) === 1, "the selector selects vehicle 1");
     check((await differing("later", "selected")) > 0, "selecting vehicle 1 changes what is drawn");
+    if (hasMinds) {
+      const mind = await page.evaluate(() => window.replay.mind());
+      check(mind !== null && mind.v === 1, "the fan drawn is vehicle 1's once it is selected");
+    }
     await page.screenshot({ path: join(shotDir, "replay-vehicle-1.png") });
   }
 

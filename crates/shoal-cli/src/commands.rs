@@ -5,7 +5,8 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use shoal_sim::{
-    Algorithms, Metrics, Observer, Outcome, Recorder, Recording, Scenario, Simulation, Tick,
+    Algorithms, DecisionDetail, DecisionLog, Metrics, Observer, Outcome, Recorder, Recording,
+    Scenario, Simulation, Tick,
 };
 
 use crate::{Exit, Failure, ScenarioFlags, output, sweeping};
@@ -38,9 +39,11 @@ pub(crate) fn check_out_dir(dir: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-/// A recorder that also drives a progress bar (drawn only on a terminal).
+/// A recorder that also keeps the decisions for the replay and drives a progress bar (drawn
+/// only on a terminal).
 struct WithProgress<'r, 's> {
     recorder: &'r mut Recorder<'s>,
+    decisions: &'r mut DecisionLog,
     bar: ProgressBar,
 }
 
@@ -50,6 +53,10 @@ impl Observer for WithProgress<'_, '_> {
         if tick.step.is_multiple_of(200) {
             self.bar.set_position(tick.time_s as u64);
         }
+    }
+
+    fn on_decision(&mut self, decision: &DecisionDetail<'_>) {
+        self.decisions.note(decision);
     }
 
     fn on_finish(&mut self, outcome: &Outcome) {
@@ -63,6 +70,8 @@ pub(crate) struct Finished {
     /// Its figures, with a thinned copy of the frames.
     pub(crate) recording: Recording,
     pub(crate) metrics: Metrics,
+    /// What each vehicle knew and chose, at the recording rate, for the replay.
+    pub(crate) decisions: DecisionLog,
     /// Its `trajectory.csv`, written as it ran, waiting to be moved into place.
     pub(crate) trajectory: output::Staged,
 }
@@ -94,10 +103,12 @@ pub(crate) fn simulate(
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.set_message(format!("{} ({algorithm})", scenario.name));
+    let mut decisions = DecisionLog::at_record_rate(scenario);
     let started = Instant::now();
     {
         let mut observer = WithProgress {
             recorder: &mut recorder,
+            decisions: &mut decisions,
             bar,
         };
         sim.run(&mut observer);
@@ -110,20 +121,22 @@ pub(crate) fn simulate(
     Ok(Finished {
         recording,
         metrics,
+        decisions,
         trajectory,
     })
 }
 
 /// Writes the six files of a run into `dir`, as one set (see [`output::FileSet`]):
-/// `trajectory` already written as the run went.
+/// `trajectory` already written as the run went; the replay shows what the vehicles knew when
+/// `decisions` were kept.
 pub(crate) fn write_run(
     dir: &Path,
     scenario: &Scenario,
-    algorithm: &str,
-    recording: &Recording,
+    run: shoal_report::ReplayRun<'_>,
     metrics: &Metrics,
     trajectory: output::Staged,
 ) -> Result<(), String> {
+    let (algorithm, recording) = (run.algorithm, run.recording);
     let mut files = output::FileSet::default();
     files.add_staged(trajectory);
     files.add("metrics.json", output::metrics_json(metrics)?);
@@ -145,8 +158,7 @@ pub(crate) fn write_run(
     );
     files.add(
         "replay.html",
-        shoal_report::replay_html(scenario, recording, algorithm, &metrics.outcome_detail)
-            .into_bytes(),
+        shoal_report::comparison_html(scenario, &[run]).into_bytes(),
     );
     files.commit(dir)
 }
@@ -175,15 +187,13 @@ pub(crate) fn run(
     let dir = out.unwrap_or_else(|| Path::new("runs").join(&scenario.name));
     let _lock = claim_out_dir(&dir)?;
     let run = simulate(algorithms, &scenario, algorithm, true, timed, &dir)?;
-    write_run(
-        &dir,
-        &scenario,
+    let replay = shoal_report::ReplayRun {
         algorithm,
-        &run.recording,
-        &run.metrics,
-        run.trajectory,
-    )
-    .map_err(Failure::failed)?;
+        recording: &run.recording,
+        detail: &run.metrics.outcome_detail,
+        decisions: Some(&run.decisions),
+    };
+    write_run(&dir, &scenario, replay, &run.metrics, run.trajectory).map_err(Failure::failed)?;
     say!("{}", shoal_report::summary_table(&run.metrics));
     say!(
         "wrote {}/{{trajectory.csv, metrics.json, world.json, figure.svg, deviation.svg, replay.html}}",
@@ -254,18 +264,25 @@ pub(crate) fn compare(
     // Every run must have finished before anything is written: a failed one leaves no part of
     // the comparison.
     let finished: Vec<Finished> = results.into_iter().collect::<Result<_, _>>()?;
+    let mut decisions = Vec::with_capacity(names.len());
     for (algorithm, run) in names.iter().zip(finished) {
+        let replay = shoal_report::ReplayRun {
+            algorithm,
+            recording: &run.recording,
+            detail: &run.metrics.outcome_detail,
+            decisions: Some(&run.decisions),
+        };
         write_run(
             &dir.join(algorithm),
             &scenario,
-            algorithm,
-            &run.recording,
+            replay,
             &run.metrics,
             run.trajectory,
         )
         .map_err(Failure::failed)?;
         metrics.push(run.metrics);
         runs.push((algorithm.clone(), run.recording));
+        decisions.push(run.decisions);
     }
     let mut json =
         serde_json::to_vec_pretty(&metrics).map_err(|e| Failure::failed(e.to_string()))?;
@@ -281,10 +298,12 @@ pub(crate) fn compare(
     let replays: Vec<shoal_report::ReplayRun<'_>> = runs
         .iter()
         .zip(&metrics)
-        .map(|((algorithm, recording), m)| shoal_report::ReplayRun {
+        .zip(&decisions)
+        .map(|(((algorithm, recording), m), d)| shoal_report::ReplayRun {
             algorithm,
             recording,
             detail: &m.outcome_detail,
+            decisions: Some(d),
         })
         .collect();
     files.add(

@@ -192,14 +192,14 @@ impl shoal_sweep::KeptRun for KeptFiles {
     ) -> Result<(), String> {
         let Self { dir, stream } = *self;
         let trajectory = stream.finish()?;
-        commands::write_run(
-            &dir,
-            scenario,
-            &metrics.algorithm,
+        // A sweep keeps no decisions: its replays show the tracks only.
+        let replay = shoal_report::ReplayRun {
+            algorithm: &metrics.algorithm,
             recording,
-            metrics,
-            trajectory,
-        )
+            detail: &metrics.outcome_detail,
+            decisions: None,
+        };
+        commands::write_run(&dir, scenario, replay, metrics, trajectory)
     }
 }
 

@@ -10,6 +10,15 @@
 //     frames [[t, delta|null, x, y, heading, behavior, x, y, ...]]   four numbers per vehicle
 //     switches [[t, formation]] formation changes the leader commanded
 //     outcome {kind, time, vehicle|null}
+//     minds (if the decisions were kept) {hulls, samples, full_at?}: what the vehicles knew
+//       hulls [[x0, y0, x1, y1, ...]]   every distinct perceived hull, counter-clockwise
+//       samples [{t, v, p:[x, y, heading], o, m, r, blind?, c:[heading, speed], k, plan?}]
+//         one per vehicle per frame at most: the sonar's believed pose, the fan's opening (rad)
+//         and range (m), the ping's per-sector ranges port to starboard (decimetres, 0 where
+//         nothing returned), the command, the perceived hulls (indices into hulls) and, while
+//         avoiding, the planner's sectors
+//         plan {h0, dh | hs, r, a}: headings (first and step, or each), free ranges
+//         (decimetres), admissibility as a string of 1 and 0
 // The page's address may hold `#t=SECONDS&v=ID&run=ALGORITHM`: what is shown first.
 "use strict";
 (function () {
@@ -51,6 +60,30 @@
     s.style.setProperty("--c", BEHAVIOR_COLORS[name] || "#999");
     s.textContent = name.replace(/_/g, " ");
     legend.appendChild(s);
+  }
+
+  // Each run's decisions per vehicle, in time order.
+  for (const r of run.runs) {
+    r.byVehicle = run.vehicles.map(() => []);
+    if (r.minds) for (const m of r.minds.samples) if (r.byVehicle[m.v]) r.byVehicle[m.v].push(m);
+  }
+  if (!run.runs.some((r) => r.minds)) $("minds").hidden = true;
+  else {
+    // The selected vehicle's knowledge, in the legend after the behaviours.
+    for (const [name, color] of [["sonar fan", "#8fc1e3"], ["perceived hull", "#9d0191"], ["admissible", "#2b9348"], ["not admissible", "#d00000"], ["command", "#000000"]]) {
+      const s = document.createElement("span");
+      s.style.setProperty("--c", color);
+      s.textContent = name;
+      legend.appendChild(s);
+    }
+  }
+  // The latest decision of vehicle `v` at or before `t` in run `r`, if any.
+  function mindAt(r, v, t) {
+    const ms = r.byVehicle[v];
+    if (!ms || !ms.length || ms[0].t > t + 1e-9) return null;
+    let lo = 0, hi = ms.length - 1;
+    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (ms[mid].t <= t + 1e-9) lo = mid; else hi = mid - 1; }
+    return ms[lo];
   }
 
   // State: the frame shown, the vehicle selected, the view (world metres to canvas pixels).
@@ -124,6 +157,7 @@
       c.fillStyle = "#343a40";
       c.fillText(String(o.id), px(cx), py(cy));
     }
+    if ($("mind").checked) drawMind(c, dpr);
     // The goal.
     const gx = px(run.goal[0]), gy = py(run.goal[1]), g = 7 * dpr;
     c.strokeStyle = "#2b9348"; c.lineWidth = 2 * dpr;
@@ -215,6 +249,62 @@
     }
   }
 
+  // What the selected vehicle knew at its latest decision: the hulls it perceives (dashed), its
+  // sonar fan out to each sector's range, its planner's sectors while avoiding (a tick at each
+  // sector's free range, green if admissible, red if not) and the heading it commanded.
+  function drawMind(c, dpr) {
+    const m = cur.minds && mindAt(cur, selected, frames[index][0]);
+    if (!m) return;
+    c.save();
+    c.setLineDash([4 * dpr, 3 * dpr]);
+    c.strokeStyle = "#9d0191"; c.fillStyle = "rgba(157, 1, 145, 0.12)"; c.lineWidth = 1.3 * dpr;
+    for (const id of m.k) {
+      const h = cur.minds.hulls[id];
+      if (!h || h.length < 2) continue;
+      c.beginPath();
+      for (let j = 0; j < h.length; j += 2) { if (j === 0) c.moveTo(px(h[j]), py(h[j + 1])); else c.lineTo(px(h[j]), py(h[j + 1])); }
+      c.closePath(); c.fill(); c.stroke();
+    }
+    c.setLineDash([]);
+    const [x, y, heading] = m.p, count = m.r.length, w = count ? m.o / count : 0;
+    if (!m.blind) {
+      for (let i = 0; i < count; i++) {
+        // Sector 0 is the port-most; canvas angles run clockwise, world angles counter-clockwise.
+        const mid = heading + m.o / 2 - w * (i + 0.5), range = m.r[i] ? m.r[i] / 10 : m.m;
+        c.beginPath();
+        c.moveTo(px(x), py(y));
+        c.arc(px(x), py(y), Math.max(range * view.scale, 1), -(mid + w / 2), -(mid - w / 2));
+        c.closePath();
+        c.fillStyle = m.r[i] ? "rgba(0, 119, 182, 0.28)" : "rgba(0, 119, 182, 0.10)";
+        c.fill();
+      }
+    }
+    if (m.plan) {
+      // Each sector's free range as a tick, and its admissibility again on a band a quarter of
+      // the fan out, where a short range would hide it under the vehicle.
+      const p = m.plan, band = Math.max(0.25 * m.m * view.scale, 14 * dpr);
+      for (let i = 0; i < p.r.length; i++) {
+        const h = p.hs ? p.hs[i] : p.h0 + p.dh * i, r = p.r[i] / 10;
+        const ex = x + r * Math.cos(h), ey = y + r * Math.sin(h), tw = 0.5 * w * Math.max(r, 1);
+        c.strokeStyle = p.a[i] === "1" ? "#2b9348" : "#d00000";
+        c.lineWidth = 2 * dpr;
+        c.beginPath();
+        c.moveTo(px(ex - tw * Math.sin(h)), py(ey + tw * Math.cos(h)));
+        c.lineTo(px(ex + tw * Math.sin(h)), py(ey - tw * Math.cos(h)));
+        c.stroke();
+        c.lineWidth = 4 * dpr;
+        c.beginPath();
+        c.arc(px(x), py(y), band, -(h + w / 2), -(h - w / 2));
+        c.stroke();
+      }
+    }
+    // The command, as long as the fan is deep when way is on.
+    const len = (m.c[1] > 0 ? 0.5 : 0.2) * m.m;
+    c.strokeStyle = "#000"; c.lineWidth = 2.5 * dpr;
+    c.beginPath(); c.moveTo(px(x), py(y)); c.lineTo(px(x + len * Math.cos(m.c[0])), py(y + len * Math.sin(m.c[0]))); c.stroke();
+    c.restore();
+  }
+
   // δ against time, the frame shown as a cursor, switches as dashed lines.
   function drawDelta() {
     const c = pctx, dpr = window.devicePixelRatio || 1, w = plot.width, h = plot.height;
@@ -294,7 +384,9 @@
     drawDelta();
     const f = frames[index], s = at(index, selected);
     const delta = f[1] === null ? "—" : f[1].toFixed(2) + " m";
-    $("time").textContent = "t = " + f[0].toFixed(1) + " s   δ = " + delta;
+    const full = cur.minds && cur.minds.full_at !== undefined && f[0] > cur.minds.full_at
+      ? "   (decisions kept until " + cur.minds.full_at.toFixed(0) + " s)" : "";
+    $("time").textContent = "t = " + f[0].toFixed(1) + " s   δ = " + delta + full;
     vehicleSelect.title = "vehicle " + selected + ": " + run.behaviors[s.b].replace(/_/g, " ") +
       " at (" + s.x.toFixed(1) + ", " + s.y.toFixed(1) + ")";
     slider.value = String(index);
@@ -335,6 +427,7 @@
   slider.addEventListener("input", () => show(Number(slider.value)));
   runSelect.addEventListener("change", () => useRun(runSelect.value));
   overlay.addEventListener("change", () => draw());
+  $("mind").addEventListener("change", () => draw());
   vehicleSelect.addEventListener("change", () => select(Number(vehicleSelect.value)));
   window.addEventListener("keydown", (e) => {
     if (e.target && e.target.tagName === "SELECT") return;
@@ -383,9 +476,14 @@
     frame: () => index,
     time: () => (frames.length ? frames[index][0] : 0),
     selected: () => selected,
+    // The selected vehicle's decision drawn now, if any (its time, vehicle, sectors, hulls).
+    mind: () => { const m = cur.minds && mindAt(cur, selected, frames.length ? frames[index][0] : 0); return m ? { t: m.t, v: m.v, sectors: m.r.length, hulls: m.k.length, plan: !!m.plan } : null; },
     playing: () => playing,
     run: () => cur.algorithm,
     useRun,
+    // The canvas point `d` metres ahead of the selected vehicle's sonar at its decision drawn
+    // now (null if there is none).
+    mindPoint: (d) => { const m = cur.minds && mindAt(cur, selected, frames.length ? frames[index][0] : 0); return m ? [px(m.p[0] + d * Math.cos(m.p[2])), py(m.p[1] + d * Math.sin(m.p[2]))] : null; },
     // Where vehicle `v` is drawn in the frame shown, in canvas pixels.
     canvasPoint: (v) => { const s = at(index, v); return [px(s.x), py(s.y)]; },
     show, select,

@@ -5,7 +5,7 @@
 use serde::Serialize;
 use serde_json::Value;
 use shoal_sim::shoal_behavior::BehaviorKind;
-use shoal_sim::{Recording, Scenario};
+use shoal_sim::{DecisionLog, DecisionSample, Recording, Scenario};
 
 use shoal_geom::ObstacleShape;
 
@@ -17,26 +17,15 @@ const SCRIPT: &str = include_str!("replay.js");
 /// The name of the behaviour numbered [`BehaviorKind::ALL`]`.len()`: a vehicle lost.
 const LOST: &str = "lost";
 
-/// The replay page of one run of `algorithm` on `scenario`; `detail` is the outcome's sentence
-/// (metrics.json `outcome_detail`). Positions are written to the centimetre, headings to the
-/// milliradian: a fraction of a pixel at any zoom a browser allows over a scene.
-pub fn replay_html(
-    scenario: &Scenario,
-    recording: &Recording,
-    algorithm: &str,
-    detail: &str,
-) -> String {
-    comparison_html(
-        scenario,
-        &[ReplayRun {
-            algorithm,
-            recording,
-            detail,
-        }],
-    )
+/// The replay page of one run on `scenario`. Positions are written to the centimetre, headings
+/// to the milliradian (a fraction of a pixel at any zoom a browser allows over a scene), sonar
+/// ranges and perceived hulls to the decimetre.
+pub fn replay_html(scenario: &Scenario, run: &ReplayRun<'_>) -> String {
+    comparison_html(scenario, std::slice::from_ref(run))
 }
 
-/// One run of a replay page: the algorithm's name, its recording and its outcome's sentence.
+/// One run of a replay page: the algorithm's name, its recording, its outcome's sentence and,
+/// if they were kept, its vehicles' decisions (what each knew and chose).
 #[derive(Debug, Clone, Copy)]
 pub struct ReplayRun<'a> {
     /// The algorithm, as the command line names it.
@@ -45,6 +34,9 @@ pub struct ReplayRun<'a> {
     pub recording: &'a Recording,
     /// How it ended (metrics.json `outcome_detail`).
     pub detail: &'a str,
+    /// What each vehicle knew and chose, if kept: the page then draws the selected vehicle's
+    /// sonar fan, its planner's sectors, its command and the hulls it perceives.
+    pub decisions: Option<&'a DecisionLog>,
 }
 
 /// The page of several algorithms' runs of `scenario` (`shoal compare`'s `comparison.html`):
@@ -98,6 +90,56 @@ struct PageRun<'a> {
     /// `[t, formation]` at each formation change the leader commanded.
     switches: Vec<(f64, String)>,
     outcome: Option<PageOutcome>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    minds: Option<PageMinds>,
+}
+
+/// What the vehicles knew and chose (a [`DecisionLog`]).
+#[derive(Serialize)]
+struct PageMinds {
+    /// Every distinct perceived hull, as `[x0, y0, x1, ...]`.
+    hulls: Vec<Vec<f64>>,
+    samples: Vec<PageMind>,
+    /// When the log ran out of room, if it did, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    full_at: Option<f64>,
+}
+
+/// One vehicle's decision.
+#[derive(Serialize)]
+struct PageMind {
+    t: f64,
+    v: usize,
+    /// The sonar's believed pose: x, y, heading.
+    p: [f64; 3],
+    /// The fan's opening, rad, and maximum range, m.
+    o: f64,
+    m: f64,
+    /// Per-sector ranges of the ping, port to starboard, in decimetres; 0 where nothing
+    /// returned (the range is then `m`).
+    r: Vec<u32>,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    blind: bool,
+    /// The command: heading, speed.
+    c: [f64; 2],
+    /// The hulls it remembers, as indices into `hulls`.
+    k: Vec<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    plan: Option<PagePlan>,
+}
+
+/// The planner's sectors: headings (the first and the step when evenly spaced, else each),
+/// free ranges in decimetres, and admissibility as a string of `1` and `0`.
+#[derive(Serialize)]
+struct PagePlan {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    h0: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dh: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    hs: Option<Vec<f64>>,
+    r: Vec<u32>,
+    a: String,
 }
 
 /// How a run ended: its name, when, and for a run that ended at a vehicle (a contact, a trap, a
@@ -167,6 +209,7 @@ fn replay_json(scenario: &Scenario, runs: &[ReplayRun<'_>]) -> String {
                     time: o.time_s().is_finite().then(|| m(o.time_s())),
                     vehicle: o.vehicle(),
                 }),
+                minds: run.decisions.map(minds),
             })
             .collect(),
     };
@@ -207,6 +250,83 @@ fn frames(recording: &Recording) -> Vec<Vec<Value>> {
             row
         })
         .collect()
+}
+
+/// The page's form of a decision log.
+fn minds(log: &DecisionLog) -> PageMinds {
+    PageMinds {
+        hulls: log
+            .hulls
+            .iter()
+            .map(|outline| outline.iter().flat_map(|p| [dm(p.x), dm(p.y)]).collect())
+            .collect(),
+        samples: log.samples.iter().map(mind).collect(),
+        full_at: log.full_at_s.map(m),
+    }
+}
+
+fn mind(sample: &DecisionSample) -> PageMind {
+    let plan = sample.plan.as_ref().map(|plan| {
+        let hs = &plan.headings;
+        let step = match hs.as_slice() {
+            [a, b, ..] => shoal_geom::angle_diff(*b, *a),
+            _ => 0.0,
+        };
+        let even = hs
+            .windows(2)
+            .all(|w| (shoal_geom::angle_diff(w[1], w[0]) - step).abs() < 1e-9);
+        PagePlan {
+            h0: (even && !hs.is_empty()).then(|| rad(hs[0])),
+            dh: (even && !hs.is_empty()).then(|| rounded(step, 1e6)),
+            hs: (!even).then(|| hs.iter().map(|&h| rad(h)).collect()),
+            r: plan.ranges.iter().map(|&r| decimetres(r)).collect(),
+            a: plan
+                .admissible
+                .iter()
+                .map(|&a| if a { '1' } else { '0' })
+                .collect(),
+        }
+    });
+    PageMind {
+        t: m(sample.time_s),
+        v: sample.vehicle,
+        p: [
+            m(sample.sonar.position.x),
+            m(sample.sonar.position.y),
+            rad(sample.sonar.heading),
+        ],
+        o: rounded(sample.opening, 1e6),
+        m: dm(sample.max_range),
+        r: sample
+            .sector_ranges
+            .iter()
+            .map(|&r| {
+                if r < sample.max_range {
+                    decimetres(r).max(1)
+                } else {
+                    0
+                }
+            })
+            .collect(),
+        blind: sample.blind,
+        c: [rad(sample.heading), m(sample.speed)],
+        k: sample.hulls.clone(),
+        plan,
+    }
+}
+
+/// A range in whole decimetres (a negative or non-finite one as 0; `as` saturates).
+fn decimetres(range: f64) -> u32 {
+    if range.is_finite() {
+        (range * 10.0).round().max(0.0) as u32
+    } else {
+        0
+    }
+}
+
+/// Metres to the decimetre: perceived outlines, which are no finer.
+fn dm(x: f64) -> f64 {
+    rounded(x, 10.0)
 }
 
 /// Metres to the centimetre (non-finite as 0; no negative zero).

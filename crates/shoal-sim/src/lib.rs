@@ -5,6 +5,7 @@
 
 pub mod algorithm;
 pub mod comms;
+pub mod decisions;
 pub mod metrics;
 pub mod navigation;
 mod nearby;
@@ -18,6 +19,7 @@ pub use shoal_behavior;
 pub use shoal_geom;
 
 pub use algorithm::{Algorithms, Built};
+pub use decisions::{DecisionDetail, DecisionLog, DecisionSample, PlanSample};
 pub use metrics::{Metrics, Provenance, SwitchRecord, VehicleMetrics};
 pub use record::{FormationSwitch, Frame, Recorder, Recording, VehicleTrack};
 pub use scenario::{
@@ -94,4 +96,35 @@ pub fn run(scenario: &Scenario, pilots: Vec<Box<dyn Pilot>>) -> Result<Recording
     let mut recorder = Recorder::new(scenario);
     sim.run(&mut recorder);
     Ok(recorder.into_recording())
+}
+
+/// [`run`], keeping also what each vehicle knew and chose at the recording rate (for a replay
+/// that shows it).
+pub fn run_with_decisions(
+    scenario: &Scenario,
+    pilots: Vec<Box<dyn Pilot>>,
+) -> Result<(Recording, DecisionLog), SimError> {
+    struct Both<'r, 's> {
+        recorder: Recorder<'s>,
+        decisions: &'r mut DecisionLog,
+    }
+    impl Observer for Both<'_, '_> {
+        fn on_tick(&mut self, tick: &Tick<'_>) {
+            self.recorder.on_tick(tick);
+        }
+        fn on_decision(&mut self, decision: &DecisionDetail<'_>) {
+            self.decisions.note(decision);
+        }
+        fn on_finish(&mut self, outcome: &Outcome) {
+            self.recorder.on_finish(outcome);
+        }
+    }
+    let mut sim = Simulation::new(scenario, pilots)?;
+    let mut decisions = DecisionLog::at_record_rate(scenario);
+    let mut both = Both {
+        recorder: Recorder::new(scenario),
+        decisions: &mut decisions,
+    };
+    sim.run(&mut both);
+    Ok((both.recorder.into_recording(), decisions))
 }

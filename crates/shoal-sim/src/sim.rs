@@ -17,6 +17,7 @@ use shoal_vehicle::{
 };
 
 use crate::comms::Comms;
+use crate::decisions::DecisionDetail;
 use crate::navigation::NavigationError;
 use crate::nearby::{HullGrid, pairs_within};
 use crate::scenario::faults::{Fault, Loss};
@@ -243,6 +244,11 @@ pub struct Tick<'a> {
 pub trait Observer {
     /// Called after every dynamics step, and once at t = 0.
     fn on_tick(&mut self, tick: &Tick<'_>);
+
+    /// Called after each vehicle's decision with what it knew and chose, before the tick's
+    /// [`Observer::on_tick`]; ignored unless an observer wants it (a replay's
+    /// [`crate::DecisionLog`]).
+    fn on_decision(&mut self, _decision: &DecisionDetail<'_>) {}
 
     /// Called once when the run ends.
     fn on_finish(&mut self, _outcome: &Outcome) {}
@@ -525,6 +531,7 @@ impl<'s> Simulation<'s> {
         }
         if decide {
             self.decide(t);
+            self.show_decisions(observer, t);
         }
         if self.step == 0 {
             self.observe(observer, t, true, decide);
@@ -742,6 +749,23 @@ impl<'s> Simulation<'s> {
             .position(|(a, v)| a.lost.is_none() && a.led_at_s >= t - v.modem.period_s - slack)
         {
             self.leader = leader;
+        }
+    }
+
+    /// Shows `observer` what each vehicle still in the run knew and chose at time `t`.
+    fn show_decisions(&self, observer: &mut dyn Observer, t: f64) {
+        for (id, agent) in self.agents.iter().enumerate() {
+            if agent.lost.is_some() {
+                continue;
+            }
+            observer.on_decision(&DecisionDetail {
+                vehicle: id,
+                time_s: t,
+                scan: &agent.scan,
+                hulls: agent.memory.hulls(),
+                sector_terms: agent.pilot.sector_terms(),
+                decision: &agent.decision,
+            });
         }
     }
 

@@ -39,17 +39,19 @@ pub(crate) struct Run {
     pub(crate) scenario: Scenario,
     pub(crate) recording: Recording,
     pub(crate) metrics: Metrics,
+    pub(crate) decisions: shoal_sim::DecisionLog,
 }
 
 fn simulate(ron: &str) -> Run {
     let scenario = Scenario::from_ron(ron, "<test>").expect("fixture scenario is valid");
     let pilots = shoal_sim::proposed_pilots(&scenario).expect("pilots");
-    let recording = shoal_sim::run(&scenario, pilots).expect("run");
+    let (recording, decisions) = shoal_sim::run_with_decisions(&scenario, pilots).expect("run");
     let metrics = Metrics::new(&scenario, "proposed", &recording, Some(0.5));
     Run {
         scenario,
         recording,
         metrics,
+        decisions,
     }
 }
 

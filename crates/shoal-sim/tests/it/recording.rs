@@ -133,3 +133,52 @@ proptest! {
         }
     }
 }
+
+/// Keeping the decisions watches the run and changes nothing in it; the log holds each
+/// vehicle's first decision in every recording period, the same on every run, with a hull that
+/// stayed unchanged between two samples kept once.
+#[test]
+fn the_decision_log_samples_and_shares() {
+    let scenario = scenario();
+    let (recording, log) =
+        shoal_sim::run_with_decisions(scenario, proposed_pilots(scenario).unwrap()).unwrap();
+    let (whole, _) = whole();
+    assert_eq!(untimed_all(&recording.frames), untimed_all(&whole.frames));
+    let period = scenario.dt.seconds() * f64::from(scenario.steps_per_record);
+    let n = scenario.vehicles.len();
+    for v in 0..n {
+        let times: Vec<f64> = log
+            .samples
+            .iter()
+            .filter(|s| s.vehicle == v)
+            .map(|s| s.time_s)
+            .collect();
+        assert_eq!(times.first(), Some(&0.0), "vehicle {v}");
+        for w in times.windows(2) {
+            // Due a period after the last, taken at the first decision from then on.
+            let decision = scenario.dt.seconds() * f64::from(scenario.steps_per_decision);
+            assert!(w[1] - w[0] >= period - 1e-6, "{w:?}");
+            assert!(w[1] - w[0] < period + decision + 1e-6, "{w:?}");
+        }
+        assert!(times.len() as f64 >= 0.9 * recording.frames.len() as f64);
+    }
+    let references: usize = log.samples.iter().map(|s| s.hulls.len()).sum();
+    assert!(!log.hulls.is_empty());
+    assert!(
+        log.hulls.len() < references,
+        "{} of {references}",
+        log.hulls.len()
+    );
+    for s in &log.samples {
+        assert!(s.hulls.iter().all(|&k| (k as usize) < log.hulls.len()));
+        assert_eq!(
+            s.sector_ranges.len(),
+            scenario.vehicles[s.vehicle].sonar.sectors
+        );
+    }
+    assert!(log.full_at_s.is_none());
+    let (_, again) =
+        shoal_sim::run_with_decisions(scenario, proposed_pilots(scenario).unwrap()).unwrap();
+    assert_eq!(again.samples, log.samples);
+    assert_eq!(again.hulls, log.hulls);
+}
