@@ -4,6 +4,8 @@
 //   goal [x, y], hull [length, beam]                       metres, world frame
 //   behaviors [name, ...]       behaviour names by number (trajectory.csv's)
 //   vehicles [{id, role}]       by id (0 the leader)
+//   formations [{name, slots: [[vehicle, x, y]]}]   the original formation first, then the
+//                               narrow one; each follower's slot in the leader's body frame
 //   obstacles [{id, c:[x,y], r} | {id, p:[x0,y0, x1,y1, ...]}]
 //   runs [{algorithm, detail, frames, switches, outcome}], each with
 //     detail                    the outcome's sentence
@@ -59,6 +61,12 @@
     const s = document.createElement("span");
     s.style.setProperty("--c", BEHAVIOR_COLORS[name] || "#999");
     s.textContent = name.replace(/_/g, " ");
+    legend.appendChild(s);
+  }
+  if (run.formations.some((f) => f.slots.length)) {
+    const s = document.createElement("span");
+    s.style.setProperty("--c", "#ffffff");
+    s.textContent = "◇ slot (dotted from its follower)";
     legend.appendChild(s);
   }
 
@@ -217,6 +225,21 @@
       c.fillText(formation + " " + t.toFixed(0) + " s", px(s.x) + 6 * dpr, py(s.y) - 8 * dpr);
       c.textAlign = "center";
     }
+    // Each follower's slot in the formation commanded, and a thin line to it from the follower.
+    const formation = formationAt(frames[index][0]);
+    if (formation && formation.slots.length) {
+      const l = at(index, 0), cos = Math.cos(l.h), sin = Math.sin(l.h), r = 4 * dpr;
+      c.lineWidth = dpr;
+      for (const [v, dx, dy] of formation.slots) {
+        if (v >= n) continue;
+        const sx = px(l.x + cos * dx - sin * dy), sy = py(l.y + sin * dx + cos * dy), f = at(index, v);
+        c.strokeStyle = trailColor(v);
+        c.setLineDash([2 * dpr, 3 * dpr]);
+        c.beginPath(); c.moveTo(px(f.x), py(f.y)); c.lineTo(sx, sy); c.stroke();
+        c.setLineDash([]);
+        c.beginPath(); c.moveTo(sx, sy - r); c.lineTo(sx + r, sy); c.lineTo(sx, sy + r); c.lineTo(sx - r, sy); c.closePath(); c.stroke();
+      }
+    }
     // Each vehicle's hull, coloured by its behaviour, with its heading.
     const [length, beam] = run.hull;
     for (let v = 0; v < n; v++) {
@@ -355,6 +378,13 @@
     c.strokeStyle = "#d62828"; c.lineWidth = 1.5 * dpr;
     const tx = X(frames[index][0]);
     c.beginPath(); c.moveTo(tx, top); c.lineTo(tx, h - bottom); c.stroke();
+  }
+
+  // The formation the leader commanded at `t`: the latest switch's, or the original.
+  function formationAt(t) {
+    let name = null;
+    for (const [ts, f] of cur.switches) if (ts <= t + 1e-9) name = f;
+    return run.formations.find((f) => f.name === name) || run.formations[0];
   }
 
   // The last frame of `fs` at or before `t` (the first if none is).

@@ -63,8 +63,19 @@ struct Page<'a> {
     /// Behaviour names by number: [`BehaviorKind::ALL`]'s, then [`LOST`].
     behaviors: Vec<&'static str>,
     vehicles: Vec<PageVehicle>,
+    /// The original formation, then the narrow one where it differs: what the leader can
+    /// command, each follower's slot in the leader's body frame.
+    formations: Vec<PageFormation>,
     obstacles: Vec<PageObstacle>,
     runs: Vec<PageRun<'a>>,
+}
+
+/// A formation by name (as `switches` name it), with `[vehicle, x, y]` for each follower's slot
+/// in the leader's body frame (x ahead, y to port), m.
+#[derive(Serialize)]
+struct PageFormation {
+    name: String,
+    slots: Vec<(usize, f64, f64)>,
 }
 
 #[derive(Serialize)]
@@ -169,6 +180,25 @@ fn replay_json(scenario: &Scenario, runs: &[ReplayRun<'_>]) -> String {
             .map(|v| PageVehicle {
                 id: v.id,
                 role: v.role.name(),
+            })
+            .collect(),
+        formations: std::iter::once(&scenario.formation)
+            .chain(
+                (scenario.narrow.kind() != scenario.formation.kind()).then_some(&scenario.narrow),
+            )
+            .map(|formation| {
+                let shape = formation.shape_in_body();
+                PageFormation {
+                    name: format!("{:?}", formation.kind()).to_lowercase(),
+                    slots: scenario
+                        .vehicles
+                        .iter()
+                        .filter_map(|v| {
+                            let at = shape.get(v.slot? + 1)?;
+                            Some((v.id, m(at.x), m(at.y)))
+                        })
+                        .collect(),
+                }
             })
             .collect(),
         obstacles: scenario

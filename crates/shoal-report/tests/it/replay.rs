@@ -74,6 +74,16 @@ fn the_page_holds_the_run_frame_for_frame() {
             run.scenario.world.obstacles().len()
         );
         assert_eq!(d["vehicles"].as_array().unwrap().len(), n);
+        // Every follower has its slot in the original formation, as the formation places it.
+        let slots = d["formations"][0]["slots"].as_array().unwrap();
+        assert_eq!(slots.len(), n - 1);
+        let shape = run.scenario.formation.shape_in_body();
+        for slot in slots {
+            let v = slot[0].as_u64().unwrap() as usize;
+            let offset = shape[run.scenario.vehicles[v].slot.unwrap() + 1];
+            let (x, y) = (slot[1].as_f64().unwrap(), slot[2].as_f64().unwrap());
+            assert!((x - offset.x).abs() <= 0.005 && (y - offset.y).abs() <= 0.005);
+        }
         assert_eq!(
             d["runs"][0]["outcome"]["kind"],
             run.metrics.outcome.as_str()
