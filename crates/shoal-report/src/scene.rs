@@ -42,6 +42,22 @@ const PLOT_MAX: (u32, u32) = (1000, 720);
 const PLOT_MIN: (u32, u32) = (320, 160);
 /// At most this many formation snapshots, whatever the interval.
 const MAX_SNAPSHOTS: usize = 200;
+/// A scene drawn so small that the group at a formation switch spans fewer pixels than this (a
+/// long thin waterway, a long channel) gets a zoomed panel at each switch below it: drawn
+/// whole, the group's tracks lie on top of each other.
+const INSET_BELOW_PX: f64 = 40.0;
+/// At most this many panels (the first switches).
+const MAX_INSETS: usize = 4;
+/// A panel's height, pixels (its title included).
+const INSET_H: u32 = 300;
+/// A panel's title row, pixels.
+const INSET_TITLE_H: u32 = 22;
+/// A panel spans at least this much, m, and at least this many times the group's spread at the
+/// switch.
+const INSET_MIN_SPAN_M: f64 = 80.0;
+const INSET_SPREAD: f64 = 3.0;
+/// In a panel the group is shown every this many seconds.
+const INSET_SNAPSHOT_S: f64 = 20.0;
 
 /// The vehicles of a recording: the scenario's, or more if the frames say so.
 fn vehicle_count(scenario: &Scenario, recording: &Recording) -> usize {
@@ -431,7 +447,11 @@ pub fn scene_svg(scenario: &Scenario, recording: &Recording, options: &SceneOpti
         action(scenario, std::iter::once(recording)),
         &scenario.world,
     );
-    let lay = layout(window, legend.len());
+    let mut lay = layout(window, legend.len());
+    let insets = insets(&lay.window, recording, n);
+    if !insets.is_empty() {
+        lay.size.1 += INSET_H;
+    }
     let title = if options.algorithm.is_empty() {
         scenario.name.clone()
     } else {
@@ -441,6 +461,15 @@ pub fn scene_svg(scenario: &Scenario, recording: &Recording, options: &SceneOpti
         root.fill(&WHITE)?;
         draw::title(root, &title, &subtitle(recording, n))?;
         let (_, body) = root.split_vertically(TITLE_H);
+        let (body, panels) = if insets.is_empty() {
+            (body, None)
+        } else {
+            let (top, bottom) = body.split_vertically(lay.size.1 - TITLE_H - INSET_H);
+            (top, Some(bottom))
+        };
+        if let Some(panels) = panels {
+            draw_insets(root, &panels, scenario, recording, &insets, n)?;
+        }
         let (chart_area, legend_area) = body.split_horizontally(lay.size.0 - LEGEND_W);
         let mut chart = scene_chart(&chart_area, &lay.window)?;
         draw_obstacles(&mut chart, scenario)?;
@@ -459,6 +488,128 @@ pub fn scene_svg(scenario: &Scenario, recording: &Recording, options: &SceneOpti
         draw::legend_column(&legend_area, (8, MARGIN as i32), &legend)?;
         Ok(())
     })
+}
+
+/// One zoomed panel: what it shows and round which window.
+struct Inset {
+    title: String,
+    time_s: f64,
+    window: Bounds,
+}
+
+/// The panels of a scene drawn small: one round the leader at each of the first formation
+/// switches where the group spans fewer than [`INSET_BELOW_PX`] pixels of the whole, wide
+/// enough for its spread; none for a single vehicle or a run without switches.
+fn insets(window: &Bounds, recording: &Recording, vehicles: usize) -> Vec<Inset> {
+    if vehicles < 2 {
+        return Vec::new();
+    }
+    let pixels = view::plot_pixels(window, PLOT_MAX, PLOT_MIN);
+    let size = window.size();
+    let per_m = (f64::from(pixels.0) / size.x).min(f64::from(pixels.1) / size.y);
+    recording
+        .switches
+        .iter()
+        .take(MAX_INSETS)
+        .filter_map(|sw| {
+            let centre = position_at(&recording.frames, 0, sw.time_s)?;
+            let spread = (1..vehicles)
+                .filter_map(|id| position_at(&recording.frames, id, sw.time_s))
+                .map(|p| p.distance(centre))
+                .filter(|d| d.is_finite())
+                .fold(0.0, f64::max);
+            // A spread that is not a number reads as wide: no panel.
+            let small = spread * per_m < INSET_BELOW_PX;
+            if !small {
+                return None;
+            }
+            let half = 0.5 * INSET_MIN_SPAN_M.max(INSET_SPREAD * 2.0 * spread);
+            Some(Inset {
+                title: format!("→ {} at {} s", style::kind_name(sw.to), fixed(sw.time_s, 0)),
+                time_s: sw.time_s,
+                window: Bounds {
+                    min: centre - DVec2::splat(half),
+                    max: centre + DVec2::splat(half),
+                },
+            })
+        })
+        .collect()
+}
+
+/// The panels side by side in `area` (markers drawn on `root`, in its pixels): obstacles, the tracks clipped to the panel, the group
+/// every [`INSET_SNAPSHOT_S`] while it is inside, and the switch.
+fn draw_insets(
+    root: &Area<'_>,
+    area: &Area<'_>,
+    scenario: &Scenario,
+    recording: &Recording,
+    insets: &[Inset],
+    vehicles: usize,
+) -> DrawResult {
+    let width = area.dim_in_pixel().0 / insets.len() as u32;
+    for (k, inset) in insets.iter().enumerate() {
+        let panel = area
+            .clone()
+            .shrink((width * k as u32, 0), (width, area.dim_in_pixel().1));
+        panel.draw(&Text::new(
+            inset.title.clone(),
+            ((Y_LABEL_W + MARGIN) as i32, (INSET_TITLE_H / 2) as i32 + 4),
+            draw::text(12.0, &style::SWITCH, HPos::Left),
+        ))?;
+        let (_, body) = panel.split_vertically(INSET_TITLE_H);
+        let mut chart = scene_chart(&body, &inset.window)?;
+        draw_obstacles(&mut chart, scenario)?;
+        let (x, y) = (chart.x_range(), chart.y_range());
+        let window = Bounds {
+            min: DVec2::new(x.start, y.start),
+            max: DVec2::new(x.end, y.end),
+        };
+        for id in 0..vehicles {
+            for piece in view::clip_polyline(&track(&recording.frames, id), &window) {
+                chart.draw_series(LineSeries::new(
+                    piece.iter().map(|p| (p.x, p.y)),
+                    style::vehicle(id).stroke_width(2),
+                ))?;
+            }
+        }
+        let inside = |p: DVec2| {
+            p.is_finite()
+                && p.x >= window.min.x
+                && p.x <= window.max.x
+                && p.y >= window.min.y
+                && p.y <= window.max.y
+        };
+        for frame in snapshot_frames(&recording.frames, INSET_SNAPSHOT_S) {
+            if !frame.vehicles.iter().all(|v| inside(v.pose.position)) {
+                continue;
+            }
+            if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0) {
+                let line =
+                    style::formation(&frame.formation.map(style::kind_name).unwrap_or_default());
+                let from = pixel(&chart, leader.pose.position);
+                for f in frame.vehicles.iter().filter(|v| v.id != 0) {
+                    root.draw(&PathElement::new(
+                        vec![from, pixel(&chart, f.pose.position)],
+                        line.stroke_width(1),
+                    ))?;
+                }
+            }
+            for v in &frame.vehicles {
+                if v.pose.heading.is_finite() {
+                    draw::vehicle_marker(
+                        root,
+                        pixel(&chart, v.pose.position),
+                        v.pose.heading,
+                        style::vehicle(v.id),
+                    )?;
+                }
+            }
+        }
+        if let Some(p) = position_at(&recording.frames, 0, inset.time_s).filter(|&p| inside(p)) {
+            draw::switch_marker(root, pixel(&chart, p))?;
+        }
+    }
+    Ok(())
 }
 
 /// Every algorithm's tracks over the same scene, one colour per algorithm: the leader (or the

@@ -154,6 +154,58 @@ pub(crate) fn clip_polygon(points: &[DVec2], window: &Bounds) -> Vec<DVec2> {
     out
 }
 
+/// The pieces of a polyline inside the window (each segment clipped by Liang-Barsky): plotting
+/// libraries draw a point outside their range at the range's edge, which would draw a track
+/// that leaves a zoomed panel along the panel's border.
+pub(crate) fn clip_polyline(points: &[DVec2], window: &Bounds) -> Vec<Vec<DVec2>> {
+    let mut pieces: Vec<Vec<DVec2>> = Vec::new();
+    let mut open = false;
+    for pair in points.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        let Some((t0, t1)) = segment_inside(a, b, window) else {
+            open = false;
+            continue;
+        };
+        let (p, q) = (a + (b - a) * t0, a + (b - a) * t1);
+        match pieces.last_mut() {
+            Some(piece) if open && t0 == 0.0 => piece.push(q),
+            _ => pieces.push(vec![p, q]),
+        }
+        // The next segment continues this piece only if this one ran to its end.
+        open = t1 == 1.0;
+    }
+    pieces
+}
+
+/// The parameter interval of segment `a`-`b` inside the window, if any part of it is.
+fn segment_inside(a: DVec2, b: DVec2, window: &Bounds) -> Option<(f64, f64)> {
+    if !(a.is_finite() && b.is_finite()) {
+        return None;
+    }
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x - window.min.x),
+        (d.x, window.max.x - a.x),
+        (-d.y, a.y - window.min.y),
+        (d.y, window.max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
 fn cross(a: DVec2, b: DVec2, axis: usize, limit: f64) -> DVec2 {
     let t = (limit - a[axis]) / (b[axis] - a[axis]);
     a + (b - a) * t
@@ -180,6 +232,34 @@ mod tests {
         assert_eq!(clipped.len(), 4);
         let far = square.map(|p| p + DVec2::new(100.0, 0.0));
         assert!(clip_polygon(&far, &w).is_empty());
+    }
+
+    proptest::proptest! {
+        /// The pieces lie inside the window, and every point of the polyline inside the window
+        /// lies on a piece.
+        #[test]
+        fn a_clipped_polyline_is_the_part_inside(
+            points in proptest::collection::vec((-30.0..30.0f64, -30.0..30.0f64), 0..12),
+            at in 0.0..1.0f64,
+        ) {
+            let w = Bounds { min: DVec2::new(-10.0, -5.0), max: DVec2::new(10.0, 5.0) };
+            let points: Vec<DVec2> = points.into_iter().map(|(x, y)| DVec2::new(x, y)).collect();
+            let pieces = clip_polyline(&points, &w);
+            for p in pieces.iter().flatten() {
+                proptest::prop_assert!(p.x >= w.min.x - 1e-9 && p.x <= w.max.x + 1e-9);
+                proptest::prop_assert!(p.y >= w.min.y - 1e-9 && p.y <= w.max.y + 1e-9);
+            }
+            let on_a_piece = |q: DVec2| pieces.iter().any(|piece| {
+                piece.windows(2).any(|s| shoal_geom::point_segment_distance(q, s[0], s[1]) < 1e-7)
+            });
+            for s in points.windows(2) {
+                let q = s[0].lerp(s[1], at);
+                let inside = q.x > w.min.x && q.x < w.max.x && q.y > w.min.y && q.y < w.max.y;
+                if inside && s[0] != s[1] {
+                    proptest::prop_assert!(on_a_piece(q), "{q:?}");
+                }
+            }
+        }
     }
 
     #[test]

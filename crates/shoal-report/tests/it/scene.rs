@@ -247,3 +247,54 @@ fn obstacles_snapshots_and_a_bad_end_are_labelled() {
     let svg = comparison_svg(&run.scenario, &[("proposed".to_string(), crashed)]);
     assert!(texts(&svg).iter().any(|t| t == "collision (vehicle 0)"));
 }
+
+/// The height an SVG declares, pixels.
+fn svg_height(svg: &str) -> u32 {
+    let at = svg.find("height=\"").expect("a height") + "height=\"".len();
+    svg[at..].split('"').next().unwrap().parse().unwrap()
+}
+
+/// A recording of `run` with a formation switch half-way through.
+fn with_a_switch(run: &crate::support::Run) -> shoal_sim::Recording {
+    let mut recording = run.recording.clone();
+    let mid = recording.frames[recording.frames.len() / 2].time_s;
+    let formation = recording.frames[0].formation.expect("a group");
+    recording.switches = vec![shoal_sim::FormationSwitch {
+        time_s: mid,
+        from: formation,
+        to: formation,
+    }];
+    recording
+}
+
+/// A long thin scene gets a zoomed panel at each formation switch below the whole, titled with
+/// the switch; a compact one, or a long one without switches, does not.
+#[test]
+fn a_long_scene_gets_a_panel_per_switch() {
+    let long = crate::support::simulate(
+        &crate::support::GROUP_RON.replace("goal: (160.0, 0.0)", "goal: (700.0, 0.0)"),
+    );
+    let plain = scene_svg(&long.scenario, &long.recording, &options());
+    let switched = scene_svg(&long.scenario, &with_a_switch(&long), &options());
+    assert_well_formed(&switched);
+    let panel_title = |svg: &str| {
+        texts(svg)
+            .into_iter()
+            .any(|t| t.starts_with("→ ") && t.ends_with(" s"))
+    };
+    assert!(panel_title(&switched), "{:?}", texts(&switched));
+    assert!(!panel_title(&plain));
+    assert!(svg_height(&switched) > svg_height(&plain));
+    // The panel draws the tracks again, clipped to it: more leader polylines than the whole.
+    let leader = |svg: &str| long_polylines(svg, "#1F3A93", 2);
+    assert!(
+        leader(&switched) > leader(&plain),
+        "{} {}",
+        leader(&switched),
+        leader(&plain)
+    );
+
+    let compact = group();
+    let svg = scene_svg(&compact.scenario, &with_a_switch(compact), &options());
+    assert!(!panel_title(&svg));
+}

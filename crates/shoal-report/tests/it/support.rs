@@ -42,7 +42,7 @@ pub(crate) struct Run {
     pub(crate) decisions: shoal_sim::DecisionLog,
 }
 
-fn simulate(ron: &str) -> Run {
+pub(crate) fn simulate(ron: &str) -> Run {
     let scenario = Scenario::from_ron(ron, "<test>").expect("fixture scenario is valid");
     let pilots = shoal_sim::proposed_pilots(&scenario).expect("pilots");
     let (recording, decisions) = shoal_sim::run_with_decisions(&scenario, pilots).expect("run");
