@@ -24,7 +24,7 @@ use shoal_vehicle::{Current, Fossen3DofParams, GaussMarkov, Hull, KinematicParam
 
 pub use crate::navigation::Navigation;
 pub use overrides::{Override, OverrideError};
-use raw::{RawCurrent, RawFormation, RawObstacle, RawRole, RawScenario};
+use raw::{RawCurrent, RawFormation, RawObstacle, RawRole, RawScenario, RawStart};
 
 /// The largest scenario file read, bytes: far beyond any hand-written or generated scene, and
 /// small enough that reading it cannot exhaust memory.
@@ -78,12 +78,28 @@ fn formation_value(raw: &RawFormation) -> String {
             "Slots([{}])",
             slots
                 .iter()
-                .map(|(l, phi)| format!("({}, {})", compact(*l), compact(*phi)))
+                .map(|s| {
+                    format!(
+                        "(distance: {}, angle_deg: {})",
+                        compact(s.distance),
+                        compact(s.angle_deg)
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
         RawFormation::Slots(slots) => format!("Slots of {} slots", slots.len()),
     }
+}
+
+/// A start as a message shows it, in the file's words.
+fn start_value(s: &RawStart) -> String {
+    format!(
+        "(x: {}, y: {}, heading_deg: {})",
+        compact(s.x),
+        compact(s.y),
+        compact(s.heading_deg)
+    )
 }
 
 /// A current as a message shows it, in the file's words.
@@ -161,8 +177,10 @@ fn within_working_range(p: DVec2) -> bool {
     p.is_finite() && p.abs().max_element() <= MAX_COORDINATE_M
 }
 
-fn valid_start(x: f64, y: f64, heading_deg: f64) -> bool {
-    within_working_range(DVec2::new(x, y)) && heading_deg.is_finite() && heading_deg.abs() <= 3600.0
+fn valid_start(s: RawStart) -> bool {
+    within_working_range(DVec2::new(s.x, s.y))
+        && s.heading_deg.is_finite()
+        && s.heading_deg.abs() <= 3600.0
 }
 
 /// A text as an error message shows it: quoted, a long one by its start and its length (a
@@ -604,7 +622,7 @@ impl Checker<'_> {
                 FormationKind::Custom,
                 slots
                     .iter()
-                    .map(|&(l, phi)| Slot::new(l, deg(phi)))
+                    .map(|s| Slot::new(s.distance, deg(s.angle_deg)))
                     .collect(),
             ),
         };
@@ -932,11 +950,11 @@ impl Scenario {
             .position(|v| v.role == RawRole::Leader)
             .unwrap_or(0);
         let leader_start = match raw.vehicles[leader_raw].start {
-            Some((x, y, h)) if valid_start(x, y, h) => Pose::new(DVec2::new(x, y), deg(h)),
+            Some(s) if valid_start(s) => Pose::new(DVec2::new(s.x, s.y), deg(s.heading_deg)),
             Some(s) => {
                 return Err(c.invalid(
                     format!("vehicles[{leader_raw}].start"),
-                    format!("({}, {}, {})", compact(s.0), compact(s.1), compact(s.2)),
+                    start_value(&s),
                     START_RANGE,
                 ));
             }
@@ -966,11 +984,11 @@ impl Scenario {
         {
             let slot = vehicles.len() - 1;
             let start = match v.start {
-                Some((x, y, h)) if valid_start(x, y, h) => Pose::new(DVec2::new(x, y), deg(h)),
+                Some(s) if valid_start(s) => Pose::new(DVec2::new(s.x, s.y), deg(s.heading_deg)),
                 Some(s) => {
                     return Err(c.invalid(
                         format!("vehicles[{i}].start"),
-                        format!("({}, {}, {})", compact(s.0), compact(s.1), compact(s.2)),
+                        start_value(&s),
                         START_RANGE,
                     ));
                 }

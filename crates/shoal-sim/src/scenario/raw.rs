@@ -320,15 +320,121 @@ fn default_keep_clear() -> f64 {
     30.0
 }
 
+/// Where and which way a vehicle starts, written `(x: 0.0, y: 0.0, heading_deg: 90.0)`; the
+/// three numbers alone, `(0.0, 0.0, 90.0)`, in that order, are read the same.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
+pub struct RawStart {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// Heading, degrees counter-clockwise from +x.
+    pub heading_deg: f64,
+}
+
+/// [`RawStart`] as its named form reads.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NamedStart {
+    x: f64,
+    y: f64,
+    heading_deg: f64,
+}
+
+impl<'de> Deserialize<'de> for RawStart {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(NamedOrNumbers {
+            form: "(x: .., y: .., heading_deg: ..)",
+            numbers: |[x, y, heading_deg]: [f64; 3]| RawStart { x, y, heading_deg },
+            named: |n: NamedStart| RawStart {
+                x: n.x,
+                y: n.y,
+                heading_deg: n.heading_deg,
+            },
+        })
+    }
+}
+
+/// One follower's slot of a `Slots` formation, written `(distance: 20.0, angle_deg: 150.0)`:
+/// the paper's l_i, m, and phi_i, degrees from the leader's heading (positive to port); the two
+/// numbers alone, `(20.0, 150.0)`, in that order, are read the same.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
+pub struct RawSlot {
+    /// l_i, m.
+    pub distance: f64,
+    /// phi_i, degrees from the leader's heading (positive to port).
+    pub angle_deg: f64,
+}
+
+/// [`RawSlot`] as its named form reads.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NamedSlot {
+    distance: f64,
+    angle_deg: f64,
+}
+
+impl<'de> Deserialize<'de> for RawSlot {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(NamedOrNumbers {
+            form: "(distance: .., angle_deg: ..)",
+            numbers: |[distance, angle_deg]: [f64; 2]| RawSlot {
+                distance,
+                angle_deg,
+            },
+            named: |n: NamedSlot| RawSlot {
+                distance: n.distance,
+                angle_deg: n.angle_deg,
+            },
+        })
+    }
+}
+
+/// Reads a value written with its fields named (as `Named` reads them) or as its `N` numbers in
+/// order; `form` is the named form, for the error messages.
+struct NamedOrNumbers<T, Named, const N: usize> {
+    form: &'static str,
+    numbers: fn([f64; N]) -> T,
+    named: fn(Named) -> T,
+}
+
+impl<'de, T, Named: Deserialize<'de>, const N: usize> serde::de::Visitor<'de>
+    for NamedOrNumbers<T, Named, N>
+{
+    type Value = T;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} or its {N} numbers in that order", self.form)
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<T, A::Error> {
+        use serde::de::Error;
+        let mut numbers = [0.0; N];
+        for (i, n) in numbers.iter_mut().enumerate() {
+            *n = seq
+                .next_element()?
+                .ok_or_else(|| A::Error::invalid_length(i, &self))?;
+        }
+        if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+            return Err(A::Error::invalid_length(N + 1, &self));
+        }
+        Ok((self.numbers)(numbers))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+        Named::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(self.named)
+    }
+}
+
 /// A vehicle.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawVehicle {
     /// Leader or follower.
     pub role: RawRole,
-    /// Start `(x, y, heading_deg)`; a follower without one starts at its slot.
+    /// Start `(x: .., y: .., heading_deg: ..)`; a follower without one starts at its slot.
     #[serde(default)]
-    pub start: Option<(f64, f64, f64)>,
+    pub start: Option<RawStart>,
     /// This vehicle's navigation, in place of the scenario's `navigation`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub navigation: Option<RawNavigation>,
@@ -439,8 +545,8 @@ pub enum RawFormation {
     },
     /// The five-vehicle wedge (paper Fig. 19 as we read it).
     FiveVehicle,
-    /// Any shape: (l_i m, phi_i degrees) per follower.
-    Slots(Vec<(f64, f64)>),
+    /// Any shape: `(distance: l_i, angle_deg: phi_i)` per follower.
+    Slots(Vec<RawSlot>),
 }
 
 impl Default for RawFormation {

@@ -576,3 +576,72 @@ fn values_are_shown_in_the_file_s_words() {
         }
     }
 }
+
+/// A start and a slot read the same with their fields named as with their numbers alone; a
+/// misspelt field, a missing one or a number too many is an error that says what was expected.
+#[test]
+fn starts_and_slots_read_named_or_as_numbers() {
+    let named = GOOD.replace(
+        "start: Some((0.0, 0.0, 0.0))",
+        "start: Some((x: 3.0, y: -2.0, heading_deg: 90.0))",
+    );
+    let numbers = GOOD.replace(
+        "start: Some((0.0, 0.0, 0.0))",
+        "start: Some((3.0, -2.0, 90.0))",
+    );
+    let (a, b) = (
+        Scenario::from_ron(&named, "a.ron").unwrap(),
+        Scenario::from_ron(&numbers, "b.ron").unwrap(),
+    );
+    assert_eq!(a.vehicles[0].start, b.vehicles[0].start);
+    assert_eq!(a.vehicles[0].start.position.x, 3.0);
+    assert!((a.vehicles[0].start.heading - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+
+    let group = |slots: &str| {
+        GOOD.replace(
+            "vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0)))],\n    formation: Single,\n    \
+             narrow_formation: Single,",
+            &format!(
+                "vehicles: [(role: Leader, start: Some((0.0, 0.0, 0.0))), (role: Follower)],\n    \
+                 formation: Slots([{slots}]),\n    narrow_formation: Inline(spacing: 15.0, followers: 1),"
+            ),
+        )
+    };
+    let a = Scenario::from_ron(&group("(distance: 20.0, angle_deg: 150.0)"), "a.ron").unwrap();
+    let b = Scenario::from_ron(&group("(20.0, 150.0)"), "b.ron").unwrap();
+    assert_eq!(a.formation, b.formation);
+    assert_eq!(a.vehicles[1].start, b.vehicles[1].start);
+
+    for (bad, says) in [
+        (
+            GOOD.replace(
+                "start: Some((0.0, 0.0, 0.0))",
+                "start: Some((x: 0.0, y: 0.0, heading: 0.0))",
+            ),
+            "heading",
+        ),
+        (
+            GOOD.replace(
+                "start: Some((0.0, 0.0, 0.0))",
+                "start: Some((x: 0.0, y: 0.0))",
+            ),
+            "heading_deg",
+        ),
+        (
+            GOOD.replace(
+                "start: Some((0.0, 0.0, 0.0))",
+                "start: Some((0.0, 0.0, 0.0, 1.0))",
+            ),
+            "(x: .., y: .., heading_deg: ..) or its 3 numbers",
+        ),
+        (group("(distance: 20.0)"), "angle_deg"),
+        (
+            group("(20.0)"),
+            "(distance: .., angle_deg: ..) or its 2 numbers",
+        ),
+    ] {
+        let e = error(&bad);
+        assert!(matches!(e, ScenarioError::Parse { .. }), "{e}");
+        assert!(e.to_string().contains(says), "{e}");
+    }
+}

@@ -70,8 +70,9 @@ fn plain_fields_sections_and_tuples() {
     assert_eq!(r.seed, 7);
     let r = set(&base, "comms.range_m=Some(50.0)").unwrap();
     assert_eq!(r.comms.range_m, Some(50.0));
-    let r = set(&base, "vehicles[0].start.2=45").unwrap();
-    assert_eq!(r.vehicles[0].start, Some((0.0, 0.0, 45.0)));
+    let r = set(&base, "vehicles[0].start.heading_deg=45").unwrap();
+    let start = r.vehicles[0].start.unwrap();
+    assert_eq!((start.x, start.y, start.heading_deg), (0.0, 0.0, 45.0));
     let r = set(&base, "name=\"other\"").unwrap();
     assert_eq!(r.name, "other");
 }
