@@ -613,9 +613,13 @@ fn draw_insets(
 }
 
 /// Every algorithm's tracks over the same scene, one colour per algorithm: the leader (or the
-/// single vehicle) solid and thick, followers dashed and thin, so paths can be compared at a
-/// glance. `runs` pairs an algorithm's name with its recording.
+/// single vehicle) solid and thick (the first algorithm's thickest, so that identical tracks
+/// stay visible), followers dashed and thin, so paths can be compared at a glance. `runs` pairs an algorithm's name with its recording.
 pub fn comparison_svg(scenario: &Scenario, runs: &[(String, Recording)]) -> String {
+    // Earlier algorithms are drawn wider and underneath, so that one whose track is another's
+    // shows as a rim round it instead of vanishing; followers get a dash of their own.
+    let leader_width = |k: usize| 2 + 2 * runs.len().min(4).saturating_sub(1 + k) as u32;
+    let dash = |k: usize| (6 + 3 * (k % 4) as u32, 4 + (k % 4) as u32);
     let n = runs
         .iter()
         .map(|(_, r)| vehicle_count(scenario, r))
@@ -632,7 +636,7 @@ pub fn comparison_svg(scenario: &Scenario, runs: &[(String, Recording)]) -> Stri
             (
                 Swatch::Line {
                     color: style::algorithm(k),
-                    width: 3,
+                    width: leader_width(k),
                     dashed: false,
                 },
                 label,
@@ -683,19 +687,20 @@ pub fn comparison_svg(scenario: &Scenario, runs: &[(String, Recording)]) -> Stri
         draw_obstacles(&mut chart, scenario)?;
         for (k, (_, recording)) in runs.iter().enumerate() {
             let color = style::algorithm(k);
+            let (on, off) = dash(k);
             for id in (1..n).rev() {
                 let pts = track(&recording.frames, id);
                 chart.draw_series(DashedLineSeries::new(
                     pts.iter().map(|p| (p.x, p.y)),
-                    6,
-                    4,
+                    on,
+                    off,
                     color.stroke_width(1),
                 ))?;
             }
             let pts = track(&recording.frames, 0);
             chart.draw_series(LineSeries::new(
                 pts.iter().map(|p| (p.x, p.y)),
-                color.stroke_width(3),
+                color.stroke_width(leader_width(k)),
             ))?;
         }
         draw_obstacle_numbers(root, &chart, scenario)?;

@@ -178,6 +178,32 @@ fn comparison_overlays_every_algorithm_with_a_legend() {
     assert_eq!(svg, comparison_svg(&run.scenario, &runs), "deterministic");
 }
 
+/// Two algorithms with the very same tracks both stay visible: the one drawn first is wider,
+/// so the one on top leaves it showing round its edges.
+#[test]
+fn identical_tracks_in_a_comparison_stay_visible() {
+    let run = group();
+    let runs = vec![
+        ("proposed".to_string(), run.recording.clone()),
+        ("mine".to_string(), run.recording.clone()),
+    ];
+    let svg = comparison_svg(&run.scenario, &runs);
+    // The leader's track: the longest polyline of the algorithm's colour (a dashed follower
+    // track is many short ones).
+    let width_of = |color: &str| {
+        svg.split("<polyline")
+            .skip(1)
+            .map(|p| &p[..p.find("/>").unwrap_or(p.len())])
+            .filter(|el| el.contains(&format!("stroke=\"{color}\"")))
+            .max_by_key(|el| el.matches(',').count())
+            .and_then(|el| el.split("stroke-width=\"").nth(1))
+            .and_then(|w| w.split('"').next())
+            .map(|w| w.parse::<f64>().unwrap())
+    };
+    let (first, second) = (width_of("#1F77B4").unwrap(), width_of("#D62728").unwrap());
+    assert!(first > second, "{first} {second}");
+}
+
 #[test]
 fn comparison_of_single_vehicle_runs_has_no_follower_legend() {
     let run = single();
