@@ -17,6 +17,7 @@ pub mod sim;
 
 pub use shoal_behavior;
 pub use shoal_geom;
+pub use shoal_vehicle;
 
 pub use algorithm::{Algorithms, Built};
 pub use decisions::{DecisionDetail, DecisionLog, DecisionSample, PlanSample};
@@ -25,7 +26,9 @@ pub use record::{FormationSwitch, Frame, Recorder, Recording, VehicleTrack};
 pub use scenario::{
     Override, OverrideError, Role, Scenario, ScenarioError, VehicleModel, VehicleSpec,
 };
-pub use sim::{Contact, Observer, Outcome, SimError, Simulation, Tick, VehicleSample};
+pub use sim::{
+    Contact, Observer, Outcome, SimError, Simulation, Tick, VehicleFactory, VehicleSample,
+};
 
 use shoal_behavior::planner::{LocalPlanner, SectorPlanner};
 use shoal_behavior::{

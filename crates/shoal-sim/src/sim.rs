@@ -21,7 +21,7 @@ use crate::decisions::DecisionDetail;
 use crate::navigation::NavigationError;
 use crate::nearby::{HullGrid, pairs_within};
 use crate::scenario::faults::{Fault, Loss};
-use crate::scenario::{Role, Scenario, VehicleModel};
+use crate::scenario::{Role, Scenario, VehicleModel, VehicleSpec};
 
 /// Why a simulation could not be set up.
 #[derive(Debug, thiserror::Error)]
@@ -36,7 +36,15 @@ pub enum SimError {
     },
     /// A model or autopilot parameter was refused.
     #[error("vehicle model: {0}")]
-    Vehicle(#[from] shoal_vehicle::ParamError),
+    Model(#[from] shoal_vehicle::ParamError),
+    /// A user's vehicle could not be made, or does not fit the run.
+    #[error("vehicle {vehicle}: {reason}")]
+    Vehicle {
+        /// Its id.
+        vehicle: usize,
+        /// Why.
+        reason: String,
+    },
     /// The sonar configuration was refused.
     #[error("sonar: {0}")]
     Sonar(#[from] shoal_geom::SonarError),
@@ -259,11 +267,13 @@ impl Observer for () {
     fn on_tick(&mut self, _tick: &Tick<'_>) {}
 }
 
-/// Every vehicle of a run, of the scenario's one model, side by side so that they are stepped
-/// together ([`Vehicle::step_all`]); index `i` is agent `i`'s.
+/// Every vehicle of a run; index `i` is agent `i`'s. The bundled models are kept side by side
+/// so that they are stepped together ([`Vehicle::step_all`], the fast path); a user's model is
+/// stepped one vehicle after the other.
 enum Fleet {
     Remus100(Vec<Fossen3Dof>),
     Kinematic(Vec<Kinematic>),
+    Any(Vec<Box<dyn Vehicle>>),
 }
 
 impl Fleet {
@@ -271,6 +281,7 @@ impl Fleet {
         match self {
             Fleet::Remus100(v) => &v[i],
             Fleet::Kinematic(v) => &v[i],
+            Fleet::Any(v) => v[i].as_ref(),
         }
     }
 
@@ -278,8 +289,27 @@ impl Fleet {
         match self {
             Fleet::Remus100(v) => Vehicle::step_all(v, cmds, current, dt),
             Fleet::Kinematic(v) => Vehicle::step_all(v, cmds, current, dt),
+            Fleet::Any(v) => {
+                for (vehicle, cmd) in v.iter_mut().zip(cmds) {
+                    vehicle.step(cmd, current, dt);
+                }
+            }
         }
     }
+}
+
+/// Makes the vehicle of a scenario's vehicle `spec`, in its start state (the start pose,
+/// cruising at the leader's speed), or says why it cannot.
+pub type MakeVehicle<'f> =
+    dyn FnMut(&VehicleSpec, VehicleState) -> Result<Box<dyn Vehicle>, String> + 'f;
+
+/// A user's vehicle model for a run (see [`Simulation::with_vehicles`]): what makes each
+/// vehicle, and the autopilot gains that steer the model.
+pub struct VehicleFactory<'f> {
+    /// Makes each vehicle.
+    pub make: Box<MakeVehicle<'f>>,
+    /// The speed and heading loops' gains for the model.
+    pub gains: AutopilotGains,
 }
 
 struct Agent {
@@ -376,14 +406,10 @@ fn seeded(seed: u64, stream: u64) -> ChaCha8Rng {
 }
 
 impl<'s> Simulation<'s> {
-    /// Sets up a run: one pilot per vehicle, in id order (leader first).
+    /// Sets up a run of the scenario's vehicle model: one pilot per vehicle, in id order (leader
+    /// first).
     pub fn new(scenario: &'s Scenario, pilots: Vec<Box<dyn Pilot>>) -> Result<Self, SimError> {
-        if pilots.len() != scenario.vehicles.len() {
-            return Err(SimError::PilotCount {
-                pilots: pilots.len(),
-                vehicles: scenario.vehicles.len(),
-            });
-        }
+        Self::check_pilots(scenario, &pilots)?;
         let speed = scenario.behavior.leader_speed;
         let starts = scenario
             .vehicles
@@ -407,6 +433,63 @@ impl<'s> Simulation<'s> {
                 AutopilotGains::kinematic(),
             ),
         };
+        Self::with_fleet(scenario, pilots, fleet, gains, scenario.model.hull())
+    }
+
+    /// Sets up a run of a user's vehicle model instead of the scenario's: `vehicles` makes one
+    /// per vehicle of the scenario, at its start. Every vehicle must have the same hull (the
+    /// contact checks and the sonar use one).
+    pub fn with_vehicles(
+        scenario: &'s Scenario,
+        pilots: Vec<Box<dyn Pilot>>,
+        mut vehicles: VehicleFactory<'_>,
+    ) -> Result<Self, SimError> {
+        Self::check_pilots(scenario, &pilots)?;
+        let speed = scenario.behavior.leader_speed;
+        let mut fleet: Vec<Box<dyn Vehicle>> = Vec::with_capacity(scenario.vehicles.len());
+        for spec in &scenario.vehicles {
+            let vehicle = (vehicles.make)(spec, VehicleState::cruising(spec.start, speed))
+                .map_err(|reason| SimError::Vehicle {
+                    vehicle: spec.id,
+                    reason,
+                })?;
+            fleet.push(vehicle);
+        }
+        let hull = fleet.first().map_or(scenario.model.hull(), |v| v.hull());
+        if let Some((id, other)) =
+            fleet.iter().map(|v| v.hull()).enumerate().find(|(_, h)| {
+                *h != hull || !(h.length > 0.0 && h.beam > 0.0 && h.beam <= h.length)
+            })
+        {
+            return Err(SimError::Vehicle {
+                vehicle: id,
+                reason: format!(
+                    "its hull ({} m x {} m) must be finite and positive, no wider than long, and                      the same as vehicle 0's ({} m x {} m)",
+                    other.length, other.beam, hull.length, hull.beam
+                ),
+            });
+        }
+        Self::with_fleet(scenario, pilots, Fleet::Any(fleet), vehicles.gains, hull)
+    }
+
+    fn check_pilots(scenario: &Scenario, pilots: &[Box<dyn Pilot>]) -> Result<(), SimError> {
+        if pilots.len() != scenario.vehicles.len() {
+            return Err(SimError::PilotCount {
+                pilots: pilots.len(),
+                vehicles: scenario.vehicles.len(),
+            });
+        }
+        Ok(())
+    }
+
+    fn with_fleet(
+        scenario: &'s Scenario,
+        pilots: Vec<Box<dyn Pilot>>,
+        fleet: Fleet,
+        gains: AutopilotGains,
+        hull: shoal_vehicle::Hull,
+    ) -> Result<Self, SimError> {
+        let speed = scenario.behavior.leader_speed;
         let mut agents = Vec::with_capacity(pilots.len());
         for (spec, pilot) in scenario.vehicles.iter().zip(pilots) {
             agents.push(Agent {
@@ -437,7 +520,6 @@ impl<'s> Simulation<'s> {
                 navigation: NavigationError::default(),
             });
         }
-        let hull = scenario.model.hull();
         let dt = scenario.dt.seconds();
         let mut configs: Vec<shoal_geom::SonarConfig> = Vec::new();
         let mut sonar_of = Vec::with_capacity(scenario.vehicles.len());

@@ -14,6 +14,7 @@ mod overrides;
 mod recording;
 mod robustness;
 mod scenarios;
+mod vehicle_seam;
 
 use std::path::{Path, PathBuf};
 
