@@ -1,25 +1,27 @@
-//! A planner of one's own inside the proposed method, beside the built-ins on the command line.
-//!
-//! `greedy` is the leader–follower method with every vehicle's sector planner replaced by the
-//! simplest admissible one: of the sectors whose range is at least the safety distance, the one
-//! nearest the goal's heading (the nearer to dead ahead on a tie). Compare it with the paper's
-//! planner through the narrow waterway:
+//! A planner of one's own inside the proposed method, beside the built-in algorithms on the
+//! command line:
 //!
 //! ```text
 //! cargo run --release -p shoal-cli --example custom_planner -- \
 //!     compare scenarios/narrow-waterway.ron --algorithms proposed,greedy
 //! ```
 //!
-//! Every other command works too (`run --algorithm greedy`, `validate`, `sweep`, `algorithms`).
-//! What a planner is handed, and the sector convention, are in `shoal_planner::LocalPlanner`.
+//! `greedy` is the leader–follower method with every vehicle's sector planner replaced by
+//! a greedy one: of the admissible sectors (range at least the safety distance), the one nearest
+//! the goal heading, ties to the longer range. It follows the sector convention of
+//! `shoal_planner` (sector 0 is the port-most; headings are the fan's centre minus
+//! `w (i + 1/2)` from its port edge) and passes the planner conformance kit, which the program
+//! runs before anything else.
 
 use std::process::ExitCode;
 
 use shoal_cli::App;
-use shoal_sim::shoal_behavior::planner::{HeadingChoice, LocalPlanner, PlanFailure, PlanRequest};
+use shoal_sim::shoal_behavior::planner::{
+    HeadingChoice, LocalPlanner, PlanFailure, PlanRequest, conformance,
+};
 use shoal_sim::shoal_geom::{SectorLayout, angle_diff, wrap_angle};
 
-/// The admissible sector nearest the goal's heading.
+/// The greedy planner.
 #[derive(Debug, Clone)]
 struct Greedy {
     layout: SectorLayout,
@@ -27,41 +29,75 @@ struct Greedy {
 
 impl LocalPlanner for Greedy {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<HeadingChoice, PlanFailure> {
-        let mut best: Option<(f64, f64, usize)> = None;
-        for (i, &range) in request.sector_ranges.iter().enumerate() {
-            // The safety distance applies to the raw sector range.
-            if range < request.safety_distance {
-                continue;
-            }
-            // Sector 0 is the port-most: its bearing is the largest.
-            let bearing = self.layout.sector_bearing(i);
-            let heading = wrap_angle(request.heading + bearing);
-            let off_goal = angle_diff(heading, request.goal_heading).abs();
-            let key = (off_goal, bearing.abs(), i);
-            if best.is_none_or(|b| (key.0, key.1) < (b.0, b.1)) {
-                best = Some(key);
+        let ranges = request.sector_ranges;
+        if ranges.len() != self.layout.count() {
+            return Err(PlanFailure::SectorCount {
+                expected: self.layout.count(),
+                got: ranges.len(),
+            });
+        }
+        for (field, value) in [
+            ("heading", request.heading),
+            ("goal_heading", request.goal_heading),
+            ("safety_distance", request.safety_distance),
+        ] {
+            if !value.is_finite() {
+                return Err(PlanFailure::NonFinite { field, value });
             }
         }
+        if let Some(&value) = ranges.iter().find(|r| !r.is_finite()) {
+            return Err(PlanFailure::NonFinite {
+                field: "sector_ranges",
+                value,
+            });
+        }
+        let best = ranges
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| **r >= request.safety_distance)
+            .map(|(i, &r)| {
+                let heading = wrap_angle(request.heading + self.layout.sector_bearing(i));
+                (
+                    i,
+                    r,
+                    heading,
+                    angle_diff(heading, request.goal_heading).abs(),
+                )
+            })
+            .min_by(|a, b| a.3.total_cmp(&b.3).then(b.1.total_cmp(&a.1)));
         match best {
-            Some((off_goal, bearing, i)) => Ok(HeadingChoice {
-                heading: wrap_angle(request.heading + self.layout.sector_bearing(i)),
-                sector: Some(i),
-                score: -(off_goal + 1e-3 * bearing),
+            Some((sector, _, heading, off)) => Ok(HeadingChoice {
+                heading,
+                sector: Some(sector),
+                score: -off,
             }),
             None => Err(PlanFailure::NoAdmissibleHeading {
                 safety_distance: request.safety_distance,
-                best_range: request.sector_ranges.iter().copied().fold(0.0, f64::max),
+                best_range: ranges.iter().copied().fold(0.0, f64::max),
             }),
         }
     }
 }
 
 fn main() -> ExitCode {
+    let paper = shoal_sim::shoal_behavior::planner::SectorPlannerConfig::default();
+    let paper_fan = match SectorLayout::new(paper.opening, paper.sectors) {
+        Ok(layout) => layout,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    if let Err(e) = conformance::check(paper_fan, || Greedy { layout: paper_fan }) {
+        eprintln!("greedy breaks the planner conformance kit: {e}");
+        return ExitCode::FAILURE;
+    }
     App::new()
         .algorithm(
             "greedy",
-            "the proposed method with the admissible sector nearest the goal (example)",
+            "the proposed method with a greedy planner: the admissible sector nearest the goal",
             |scenario| {
+                // The fan the method hands its planner (`proposed_pilots_with`).
                 let config = scenario.behavior.planner;
                 let layout =
                     SectorLayout::new(config.opening, config.sectors).map_err(|e| e.to_string())?;
