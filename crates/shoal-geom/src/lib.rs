@@ -22,8 +22,9 @@ pub use math::{
     point_segment_distance, segment_fraction, wrap_angle,
 };
 pub use perception::{
-    CONFIRM_WITHIN_S, FREE_WATER_TOLERANCE, HullMemory, MAX_TENTATIVE, PerceptionConfig,
-    PerceptionError, Sighting, cluster_hulls, cluster_hulls_excluding, free_water_allowance,
+    CONFIRM_WITHIN_S, FREE_WATER_TOLERANCE, HullMemory, MAX_TENTATIVE, Perception,
+    PerceptionConfig, PerceptionError, Sighting, cluster_hulls, cluster_hulls_excluding,
+    free_water_allowance,
 };
 pub use shape::{Obstacle, ObstacleShape, ShapeError};
 pub use sonar::{

@@ -194,6 +194,30 @@ pub struct Sighting {
     pub last_seen_s: f64,
 }
 
+/// The perception seam: from each ping, the obstacle model a vehicle's pilot plans on (the
+/// paper's "minimum convex polygon" hulls). The simulator owns one per vehicle, folds every ping
+/// into it and hands its hulls to the pilot; [`HullMemory`] is the method's.
+pub trait Perception {
+    /// Folds the ping `scan` made at `now_s` into the model. Returns within `mask_radius` of the
+    /// points of `known_vehicles` (where the vehicle knows the others are, from their messages)
+    /// are the other vehicles and must not become obstacles: this is the one place they are
+    /// masked.
+    fn update(&mut self, now_s: f64, scan: &Scan, known_vehicles: &[DVec2], mask_radius: f64);
+
+    /// The obstacles as perceived, for the pilot.
+    fn hulls(&self) -> &[Hull];
+}
+
+impl Perception for HullMemory {
+    fn update(&mut self, now_s: f64, scan: &Scan, known_vehicles: &[DVec2], mask_radius: f64) {
+        self.update_excluding(now_s, scan, known_vehicles, mask_radius);
+    }
+
+    fn hulls(&self) -> &[Hull] {
+        HullMemory::hulls(self)
+    }
+}
+
 /// The vehicle's picture of its surroundings: every hull seen within the memory time, none of
 /// them covering water the latest ping saw free, at most [`HullMemory::MAX_HULLS`] of them.
 #[derive(Debug, Clone, Default)]

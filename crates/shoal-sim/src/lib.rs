@@ -27,7 +27,8 @@ pub use scenario::{
     Override, OverrideError, Role, Scenario, ScenarioError, VehicleModel, VehicleSpec,
 };
 pub use sim::{
-    Contact, Observer, Outcome, SimError, Simulation, Tick, VehicleFactory, VehicleSample,
+    Contact, MakePerception, MakeVehicle, Observer, Outcome, SimError, Simulation,
+    SimulationBuilder, Tick, VehicleFactory, VehicleSample,
 };
 
 use shoal_behavior::planner::{LocalPlanner, SectorPlanner};

@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use shoal_behavior::formation::FormationKind;
 use shoal_behavior::{BehaviorKind, Command, Decision, Message, Observation, Pilot, PilotStatus};
-use shoal_geom::{DVec2, HullMemory, Pose, Scan, Sonar, VehicleHull, World};
+use shoal_geom::{DVec2, HullMemory, Perception, Pose, Scan, Sonar, VehicleHull, World};
 use shoal_vehicle::{
     ActuatorCommand, Autopilot, AutopilotGains, BodyVelocity, Current, CurrentEstimator,
     DvlReading, Fossen3Dof, Kinematic, TimeStep, Vehicle, VehicleState,
@@ -50,7 +50,18 @@ pub enum SimError {
     Sonar(#[from] shoal_geom::SonarError),
     /// The perception configuration was refused.
     #[error("perception: {0}")]
-    Perception(#[from] shoal_geom::PerceptionError),
+    PerceptionConfig(#[from] shoal_geom::PerceptionError),
+    /// A user's perception could not be made for a vehicle.
+    #[error("vehicle {vehicle}'s perception: {reason}")]
+    Perception {
+        /// Its id.
+        vehicle: usize,
+        /// Why.
+        reason: String,
+    },
+    /// A run was built without pilots.
+    #[error("no pilots: a run needs one pilot per vehicle (SimulationBuilder::pilots)")]
+    NoPilots,
 }
 
 /// What a vehicle touched.
@@ -303,6 +314,68 @@ impl Fleet {
 pub type MakeVehicle<'f> =
     dyn FnMut(&VehicleSpec, VehicleState) -> Result<Box<dyn Vehicle>, String> + 'f;
 
+/// Makes the perception of a scenario's vehicle `spec` (its obstacle model, fed every ping),
+/// or says why it cannot.
+pub type MakePerception<'f> = dyn FnMut(&VehicleSpec) -> Result<Box<dyn Perception>, String> + 'f;
+
+/// A run put together part by part ([`Simulation::builder`]): the pilots (required), and in
+/// place of the scenario's own a vehicle model ([`SimulationBuilder::vehicles`]) and a
+/// perception ([`SimulationBuilder::perception`]). Observers are handed to
+/// [`Simulation::run`].
+pub struct SimulationBuilder<'s, 'f> {
+    scenario: &'s Scenario,
+    pilots: Option<Vec<Box<dyn Pilot>>>,
+    vehicles: Option<VehicleFactory<'f>>,
+    perception: Option<Box<MakePerception<'f>>>,
+}
+
+impl<'s, 'f> SimulationBuilder<'s, 'f> {
+    /// One pilot per vehicle, in id order (leader first).
+    pub fn pilots(mut self, pilots: Vec<Box<dyn Pilot>>) -> Self {
+        self.pilots = Some(pilots);
+        self
+    }
+
+    /// A user's vehicle model in place of the scenario's (see [`Simulation::with_vehicles`]).
+    pub fn vehicles<'g>(self, vehicles: VehicleFactory<'g>) -> SimulationBuilder<'s, 'g>
+    where
+        'f: 'g,
+    {
+        SimulationBuilder {
+            scenario: self.scenario,
+            pilots: self.pilots,
+            vehicles: Some(vehicles),
+            perception: self.perception,
+        }
+    }
+
+    /// A user's perception in place of the method's [`HullMemory`]: `make` builds each
+    /// vehicle's.
+    pub fn perception<'g>(
+        self,
+        make: impl FnMut(&VehicleSpec) -> Result<Box<dyn Perception>, String> + 'g,
+    ) -> SimulationBuilder<'s, 'g>
+    where
+        'f: 'g,
+    {
+        SimulationBuilder {
+            scenario: self.scenario,
+            pilots: self.pilots,
+            vehicles: self.vehicles,
+            perception: Some(Box::new(make)),
+        }
+    }
+
+    /// The run, or why it cannot be set up.
+    pub fn build(self) -> Result<Simulation<'s>, SimError> {
+        let pilots = self.pilots.ok_or(SimError::NoPilots)?;
+        match self.vehicles {
+            Some(vehicles) => Simulation::custom(self.scenario, pilots, vehicles, self.perception),
+            None => Simulation::bundled(self.scenario, pilots, self.perception),
+        }
+    }
+}
+
 /// A user's vehicle model for a run (see [`Simulation::with_vehicles`]): what makes each
 /// vehicle, and the autopilot gains that steer the model.
 pub struct VehicleFactory<'f> {
@@ -317,7 +390,7 @@ struct Agent {
     autopilot: Autopilot,
     /// The vehicle's own estimate of the current, from its Doppler log's two modes.
     current_estimator: CurrentEstimator,
-    memory: HullMemory,
+    memory: Box<dyn Perception>,
     scan: Scan,
     inbox: Vec<Message>,
     outbox: Vec<Message>,
@@ -406,9 +479,29 @@ fn seeded(seed: u64, stream: u64) -> ChaCha8Rng {
 }
 
 impl<'s> Simulation<'s> {
-    /// Sets up a run of the scenario's vehicle model: one pilot per vehicle, in id order (leader
-    /// first).
+    /// Sets up a run of the scenario's vehicle model and perception: one pilot per vehicle, in
+    /// id order (leader first). [`Simulation::builder`] puts other parts in.
     pub fn new(scenario: &'s Scenario, pilots: Vec<Box<dyn Pilot>>) -> Result<Self, SimError> {
+        Self::builder(scenario).pilots(pilots).build()
+    }
+
+    /// A run of `scenario` to put together: its pilots, and optionally a user's vehicle model
+    /// and perception in place of the scenario's.
+    pub fn builder(scenario: &'s Scenario) -> SimulationBuilder<'s, 'static> {
+        SimulationBuilder {
+            scenario,
+            pilots: None,
+            vehicles: None,
+            perception: None,
+        }
+    }
+
+    /// The scenario's own vehicle model.
+    fn bundled(
+        scenario: &'s Scenario,
+        pilots: Vec<Box<dyn Pilot>>,
+        perception: Option<Box<MakePerception<'_>>>,
+    ) -> Result<Self, SimError> {
         Self::check_pilots(scenario, &pilots)?;
         let speed = scenario.behavior.leader_speed;
         let starts = scenario
@@ -433,7 +526,14 @@ impl<'s> Simulation<'s> {
                 AutopilotGains::kinematic(),
             ),
         };
-        Self::with_fleet(scenario, pilots, fleet, gains, scenario.model.hull())
+        Self::with_fleet(
+            scenario,
+            pilots,
+            fleet,
+            gains,
+            scenario.model.hull(),
+            perception,
+        )
     }
 
     /// Sets up a run of a user's vehicle model instead of the scenario's: `vehicles` makes one
@@ -442,7 +542,19 @@ impl<'s> Simulation<'s> {
     pub fn with_vehicles(
         scenario: &'s Scenario,
         pilots: Vec<Box<dyn Pilot>>,
+        vehicles: VehicleFactory<'_>,
+    ) -> Result<Self, SimError> {
+        Self::builder(scenario)
+            .pilots(pilots)
+            .vehicles(vehicles)
+            .build()
+    }
+
+    fn custom(
+        scenario: &'s Scenario,
+        pilots: Vec<Box<dyn Pilot>>,
         mut vehicles: VehicleFactory<'_>,
+        perception: Option<Box<MakePerception<'_>>>,
     ) -> Result<Self, SimError> {
         Self::check_pilots(scenario, &pilots)?;
         let speed = scenario.behavior.leader_speed;
@@ -469,7 +581,14 @@ impl<'s> Simulation<'s> {
                 ),
             });
         }
-        Self::with_fleet(scenario, pilots, Fleet::Any(fleet), vehicles.gains, hull)
+        Self::with_fleet(
+            scenario,
+            pilots,
+            Fleet::Any(fleet),
+            vehicles.gains,
+            hull,
+            perception,
+        )
     }
 
     fn check_pilots(scenario: &Scenario, pilots: &[Box<dyn Pilot>]) -> Result<(), SimError> {
@@ -488,6 +607,7 @@ impl<'s> Simulation<'s> {
         fleet: Fleet,
         gains: AutopilotGains,
         hull: shoal_vehicle::Hull,
+        mut perception: Option<Box<MakePerception<'_>>>,
     ) -> Result<Self, SimError> {
         let speed = scenario.behavior.leader_speed;
         let mut agents = Vec::with_capacity(pilots.len());
@@ -496,7 +616,13 @@ impl<'s> Simulation<'s> {
                 pilot,
                 autopilot: Autopilot::new(gains)?,
                 current_estimator: CurrentEstimator::default(),
-                memory: HullMemory::new(scenario.perception)?,
+                memory: match perception.as_mut() {
+                    Some(make) => make(spec).map_err(|reason| SimError::Perception {
+                        vehicle: spec.id,
+                        reason,
+                    })?,
+                    None => Box::new(HullMemory::new(scenario.perception)?),
+                },
                 scan: Scan::default(),
                 inbox: Vec::new(),
                 outbox: Vec::new(),
@@ -747,12 +873,9 @@ impl<'s> Simulation<'s> {
                 continue;
             }
             let known = agent.pilot.known_vehicles();
-            agent.memory.update_excluding(
-                t,
-                &agent.scan,
-                known,
-                shoal_behavior::VEHICLE_MASK_RADIUS,
-            );
+            agent
+                .memory
+                .update(t, &agent.scan, known, shoal_behavior::VEHICLE_MASK_RADIUS);
         }
     }
 

@@ -14,7 +14,7 @@ mod overrides;
 mod recording;
 mod robustness;
 mod scenarios;
-mod vehicle_seam;
+mod seams;
 
 use std::path::{Path, PathBuf};
 

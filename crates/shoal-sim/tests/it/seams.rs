@@ -1,8 +1,14 @@
-//! The simulator runs any vehicle model: the bundled ones boxed give the same run to the bit as
-//! the scenario's own, and a model written here, which passes the vehicle conformance kit, runs
-//! the proposed method to its goal.
+//! The simulator runs any vehicle model and any perception: the bundled ones boxed give the same
+//! run to the bit as the scenario's own, a vehicle model written here, which passes the vehicle
+//! conformance kit, runs the proposed method to its goal, and a perception handed in is fed
+//! every ping with the vehicles its pilot knows of.
 
-use shoal_sim::shoal_geom::{DVec2, Pose, wrap_angle};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use shoal_sim::shoal_geom::{
+    DVec2, Hull as Obstacle, HullMemory, Perception, Pose, Scan, wrap_angle,
+};
 use shoal_sim::shoal_vehicle::conformance::{Bounds, check};
 use shoal_sim::shoal_vehicle::{
     ActuatorCommand, ActuatorState, AutopilotGains, BodyVelocity, Fossen3Dof, Hull, TimeStep,
@@ -206,4 +212,108 @@ fn a_fleet_that_does_not_fit_is_refused() {
         .unwrap();
     assert!(matches!(e, SimError::Vehicle { vehicle: 1, .. }), "{e}");
     assert!(e.to_string().contains("hull"), "{e}");
+}
+
+/// The method's own perception, handed in through the builder, is the same run to the bit as
+/// the simulator's default.
+#[test]
+fn the_method_s_perception_handed_in_is_the_same_run() {
+    let scenario = short("formation-discrete", 80.0);
+    let mut recorder = Recorder::new(&scenario);
+    let a = Simulation::new(&scenario, proposed_pilots(&scenario).unwrap())
+        .unwrap()
+        .run(&mut recorder);
+    let own = untimed(&recorder.into_recording().frames);
+    let config = scenario.perception;
+    let mut sim = Simulation::builder(&scenario)
+        .pilots(proposed_pilots(&scenario).unwrap())
+        .perception(move |_| {
+            HullMemory::new(config)
+                .map(|m| Box::new(m) as Box<dyn Perception>)
+                .map_err(|e| e.to_string())
+        })
+        .build()
+        .unwrap();
+    let mut recorder = Recorder::new(&scenario);
+    assert_eq!(a, sim.run(&mut recorder));
+    assert_eq!(own, untimed(&recorder.into_recording().frames));
+}
+
+/// What a perception was told, per vehicle: pings folded in and the largest number of known
+/// vehicles handed with one.
+type Told = Rc<RefCell<Vec<(usize, usize)>>>;
+
+/// The method's memory, noting what it is told.
+struct Noting {
+    inner: HullMemory,
+    id: usize,
+    told: Told,
+}
+
+impl Perception for Noting {
+    fn update(&mut self, now_s: f64, scan: &Scan, known: &[DVec2], mask_radius: f64) {
+        let mut told = self.told.borrow_mut();
+        told[self.id].0 += 1;
+        told[self.id].1 = told[self.id].1.max(known.len());
+        assert!(mask_radius > 0.0);
+        self.inner.update_excluding(now_s, scan, known, mask_radius);
+    }
+
+    fn hulls(&self) -> &[Obstacle] {
+        self.inner.hulls()
+    }
+}
+
+/// A perception handed in gets every ping of its vehicle and the other vehicles its pilot knows
+/// of (to keep their returns out of the obstacles), and its hulls are what the pilot plans on.
+#[test]
+fn a_perception_handed_in_is_fed_every_ping() {
+    let scenario = short("formation-discrete", 60.0);
+    let n = scenario.vehicles.len();
+    let told: Told = Rc::new(RefCell::new(vec![(0, 0); n]));
+    let config = scenario.perception;
+    let noted = told.clone();
+    let mut sim = Simulation::builder(&scenario)
+        .pilots(proposed_pilots(&scenario).unwrap())
+        .perception(move |spec| {
+            Ok(Box::new(Noting {
+                inner: HullMemory::new(config).map_err(|e| e.to_string())?,
+                id: spec.id,
+                told: noted.clone(),
+            }) as Box<dyn Perception>)
+        })
+        .build()
+        .unwrap();
+    sim.run(&mut ());
+    let pings = (60.0 / (scenario.dt.seconds() * f64::from(scenario.steps_per_ping))) as usize;
+    for (id, &(updates, known)) in told.borrow().iter().enumerate() {
+        assert!(
+            updates + 1 >= pings,
+            "vehicle {id}: {updates} of {pings} pings"
+        );
+        // Each knows of every other vehicle, from their messages.
+        assert_eq!(known, n - 1, "vehicle {id}");
+    }
+}
+
+/// A run without pilots, or whose perception cannot be made, is refused with the reason.
+#[test]
+fn a_run_that_cannot_be_put_together_says_why() {
+    let scenario = short("formation-simple", 10.0);
+    let e = Simulation::builder(&scenario).build().err().unwrap();
+    assert!(matches!(e, SimError::NoPilots), "{e}");
+    let e = Simulation::builder(&scenario)
+        .pilots(proposed_pilots(&scenario).unwrap())
+        .perception(|spec| {
+            if spec.id == 1 {
+                Err("no memory left".to_string())
+            } else {
+                Ok(Box::new(HullMemory::default()) as Box<dyn Perception>)
+            }
+        })
+        .build()
+        .err()
+        .unwrap();
+    assert!(matches!(e, SimError::Perception { vehicle: 1, .. }), "{e}");
+    assert!(e.to_string().contains("no memory left"), "{e}");
 }
