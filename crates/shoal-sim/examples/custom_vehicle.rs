@@ -1,7 +1,7 @@
 //! A vehicle model of one's own under the proposed method:
 //!
 //! ```text
-//! cargo run --release -p shoal-sim --example custom_vehicle -- scenarios/single-discrete.ron
+//! cargo run --release -p shoal-sim --example custom_vehicle -- scenarios/narrow-waterway.ron
 //! ```
 //!
 //! The model is a unicycle (the speed follows the throttle with a lag, the yaw rate is the
@@ -99,7 +99,7 @@ impl Vehicle for Unicycle {
 fn main() -> ExitCode {
     let path = std::env::args()
         .nth(1)
-        .unwrap_or_else(|| "scenarios/single-discrete.ron".to_string());
+        .unwrap_or_else(|| "scenarios/narrow-waterway.ron".to_string());
     if let Err(e) = check(Bounds::default(), Unicycle::new) {
         eprintln!("the unicycle breaks the vehicle conformance kit: {e}");
         return ExitCode::FAILURE;
