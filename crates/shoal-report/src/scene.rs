@@ -45,7 +45,7 @@ const MAX_SNAPSHOTS: usize = 200;
 /// A scene drawn so small that the group at a formation switch spans fewer pixels than this (a
 /// long thin waterway, a long channel) gets a zoomed panel at each switch below it: drawn
 /// whole, the group's tracks lie on top of each other.
-const INSET_BELOW_PX: f64 = 40.0;
+const INSET_BELOW_PX: f64 = 30.0;
 /// At most this many panels (the first switches).
 const MAX_INSETS: usize = 4;
 /// A panel's height, pixels (its title included).
@@ -53,9 +53,9 @@ const INSET_H: u32 = 300;
 /// A panel's title row, pixels.
 const INSET_TITLE_H: u32 = 22;
 /// A panel spans at least this much, m, and at least this many times the group's spread at the
-/// switch.
-const INSET_MIN_SPAN_M: f64 = 80.0;
-const INSET_SPREAD: f64 = 3.0;
+/// switch (the farthest follower from the leader, either way), across its shorter side.
+const INSET_MIN_SPAN_M: f64 = 60.0;
+const INSET_SPREAD: f64 = 1.5;
 /// In a panel the group is shown every this many seconds.
 const INSET_SNAPSHOT_S: f64 = 20.0;
 
@@ -546,7 +546,8 @@ fn draw_insets(
     insets: &[Inset],
     vehicles: usize,
 ) -> DrawResult {
-    let width = area.dim_in_pixel().0 / insets.len() as u32;
+    // Half the width at least per panel: one panel across the whole would zoom out again.
+    let width = area.dim_in_pixel().0 / insets.len().max(2) as u32;
     for (k, inset) in insets.iter().enumerate() {
         let panel = area
             .clone()
