@@ -298,7 +298,7 @@ fn with_a_switch(run: &crate::support::Run) -> shoal_sim::Recording {
 #[test]
 fn a_long_scene_gets_a_panel_per_switch() {
     let long = crate::support::simulate(
-        &crate::support::GROUP_RON.replace("goal: (160.0, 0.0)", "goal: (700.0, 0.0)"),
+        &crate::support::GROUP_RON.replace("goal: (160.0, 0.0)", "goal: (1500.0, 0.0)"),
     );
     let plain = scene_svg(&long.scenario, &long.recording, &options());
     let switched = scene_svg(&long.scenario, &with_a_switch(&long), &options());
