@@ -66,7 +66,7 @@ pub struct DecisionSample {
     pub blind: bool,
     /// The planner's sectors, when this decision avoided obstacles with them.
     pub plan: Option<PlanSample>,
-    /// The commanded heading, rad, and speed, m/s.
+    /// The commanded heading, rad.
     pub heading: f64,
     /// The commanded speed, m/s.
     pub speed: f64,
@@ -122,7 +122,7 @@ impl DecisionLog {
         if self.due_s.len() <= id {
             self.due_s.resize(id + 1, f64::NEG_INFINITY);
         }
-        // Decisions fall on the dynamics step; half a step of slack keeps a period that is a
+        // Decisions fall on the dynamics step; a nanosecond of slack keeps a period that is a
         // multiple of the decision period from slipping by one decision through rounding.
         if detail.time_s + 1e-9 < self.due_s[id] {
             return;
