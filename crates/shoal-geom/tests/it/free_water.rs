@@ -451,3 +451,88 @@ fn a_full_memory_forgets_the_farthest_hulls_first() {
         wall_gap(&memory, at)
     );
 }
+
+/// Two walls meeting in a point toward the sonar, with a gap of about a metre at the point: the
+/// returns either side of the gap lie within the link distance, so they are one cluster, and
+/// the chain they make turns toward the sonar at every return, yet the beams through the gap
+/// saw far past. A cluster with a gap is no gapless chain: its hull must be split where those
+/// beams ran, not kept whole over the water they saw.
+#[test]
+fn a_gap_in_a_chain_that_faces_the_sonar_splits_it() {
+    let wall = |a: DVec2, b: DVec2| {
+        let half = DVec2::new(0.5 * a.distance(b), 0.25);
+        Obstacle::rect(0.5 * (a + b), half, shoal_geom::heading_of(b - a)).unwrap()
+    };
+    for gap in [0.8, 1.0, 1.4] {
+        let world = World::new(vec![
+            wall(
+                DVec2::new(30.0, 0.5 * gap),
+                DVec2::new(37.0, 0.5 * gap + 7.0),
+            ),
+            wall(
+                DVec2::new(30.0, -0.5 * gap),
+                DVec2::new(37.0, -0.5 * gap - 7.0),
+            ),
+        ]);
+        let pose = Pose::new(DVec2::ZERO, 0.0);
+        let scan = sonar().scan(&world, &[], &pose, &mut ChaCha8Rng::seed_from_u64(0));
+        // The set-up holds: a beam between returns saw past the walls.
+        let through = (1..scan.beam_ranges.len() - 1).any(|k| {
+            !scan.beam_hit[k] && scan.beam_hit[k - 1] && scan.beam_hit[k + 1]
+                || (!scan.beam_hit[k]
+                    && scan.beam_ranges[k] > 37.0
+                    && scan.beam_dirs_in_world()[k].y.abs() < 0.01)
+        });
+        assert!(through, "gap {gap}: no beam saw through");
+        let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
+        let worst = worst_free_run(&scan, &hulls);
+        assert!(
+            worst == 0.0,
+            "gap {gap}: a free segment runs {worst} m through a hull"
+        );
+        // Both walls are still seen.
+        assert!(hulls.iter().any(|h| h.centroid().y > 0.0));
+        assert!(hulls.iter().any(|h| h.centroid().y < 0.0));
+    }
+}
+
+/// A fence of thin posts along two straight arms that meet in a point toward the sonar, one post
+/// on every other beam: each return has a beam between it and the next that saw far past, the
+/// posts lie within the link distance of each other (one cluster), and the returns lie on the
+/// arms, so the chain turns toward the sonar at every return. Only the beams between the posts
+/// say that the water behind the point is free: the cluster is no gapless chain, and its hull
+/// must be split where they ran.
+#[test]
+fn a_fence_seen_on_every_other_beam_is_not_a_gapless_chain() {
+    let pose = Pose::new(DVec2::ZERO, 0.0);
+    let empty = sonar().scan(
+        &World::new(vec![]),
+        &[],
+        &pose,
+        &mut ChaCha8Rng::seed_from_u64(0),
+    );
+    let dirs = empty.beam_dirs_in_world().to_vec();
+    let middle = dirs.len() / 2;
+    const POST: f64 = 0.08;
+    // The arms run back from (30, 0) at 45 degrees either way: a beam at angle a off the axis
+    // meets them at 30 / (cos a - |sin a|). Each post is centred a radius past that point on its
+    // beam, so its return lies on the arm.
+    let posts: Vec<Obstacle> = (-10i64..=10)
+        .map(|j| {
+            let d = dirs[(middle as i64 + 2 * j) as usize];
+            let on_arm = 30.0 / (d.x - d.y.abs());
+            Obstacle::circle(d * (on_arm + POST), POST).unwrap()
+        })
+        .collect();
+    let world = World::new(posts);
+    let scan = sonar().scan(&world, &[], &pose, &mut ChaCha8Rng::seed_from_u64(0));
+    let hits: Vec<usize> = scan.hits.iter().map(|h| h.beam).collect();
+    assert_eq!(hits.len(), 21, "one return per post: {hits:?}");
+    assert!(hits.windows(2).all(|w| w[1] == w[0] + 2), "{hits:?}");
+    let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
+    let worst = worst_free_run(&scan, &hulls);
+    assert!(
+        worst == 0.0,
+        "a free segment runs {worst} m through a hull of {hulls:?}"
+    );
+}
