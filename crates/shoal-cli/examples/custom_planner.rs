@@ -29,28 +29,9 @@ struct Greedy {
 
 impl LocalPlanner for Greedy {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<HeadingChoice, PlanFailure> {
+        // What every planner must refuse: a wrong number of ranges, a non-finite field.
+        request.check(self.layout.count())?;
         let ranges = request.sector_ranges;
-        if ranges.len() != self.layout.count() {
-            return Err(PlanFailure::SectorCount {
-                expected: self.layout.count(),
-                got: ranges.len(),
-            });
-        }
-        for (field, value) in [
-            ("heading", request.heading),
-            ("goal_heading", request.goal_heading),
-            ("safety_distance", request.safety_distance),
-        ] {
-            if !value.is_finite() {
-                return Err(PlanFailure::NonFinite { field, value });
-            }
-        }
-        if let Some(&value) = ranges.iter().find(|r| !r.is_finite()) {
-            return Err(PlanFailure::NonFinite {
-                field: "sector_ranges",
-                value,
-            });
-        }
         let best = ranges
             .iter()
             .enumerate()

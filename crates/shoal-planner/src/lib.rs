@@ -24,6 +24,39 @@ pub struct PlanRequest<'a> {
     pub safety_distance: f64,
 }
 
+impl PlanRequest<'_> {
+    /// Whether the request can be judged by a planner of `sectors` sectors: the right number of
+    /// ranges, and every field finite. What every planner must refuse (the conformance kit's
+    /// "bad input" rule), as the error to refuse it with.
+    pub fn check(&self, sectors: usize) -> Result<(), PlanFailure> {
+        let ranges = self.sector_ranges;
+        if ranges.len() != sectors {
+            return Err(PlanFailure::SectorCount {
+                expected: sectors,
+                got: ranges.len(),
+            });
+        }
+        for (field, value) in [
+            ("heading", self.heading),
+            ("goal_heading", self.goal_heading),
+            ("safety_distance", self.safety_distance),
+        ] {
+            if !value.is_finite() {
+                return Err(PlanFailure::NonFinite { field, value });
+            }
+        }
+        // A non-short-circuiting check (it vectorises); the slow search only on failure.
+        if !ranges.iter().fold(true, |ok, r| ok & r.is_finite()) {
+            let value = ranges.iter().copied().find(|r| !r.is_finite());
+            return Err(PlanFailure::NonFinite {
+                field: "sector_ranges",
+                value: value.unwrap_or(f64::NAN),
+            });
+        }
+        Ok(())
+    }
+}
+
 /// The heading a planner chose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeadingChoice {

@@ -234,29 +234,7 @@ impl LocalPlanner for SectorPlanner {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<HeadingChoice, PlanFailure> {
         let n = self.layout.count();
         let ranges = request.sector_ranges;
-        if ranges.len() != n {
-            return Err(PlanFailure::SectorCount {
-                expected: n,
-                got: ranges.len(),
-            });
-        }
-        for (field, value) in [
-            ("heading", request.heading),
-            ("goal_heading", request.goal_heading),
-            ("safety_distance", request.safety_distance),
-        ] {
-            if !value.is_finite() {
-                return Err(PlanFailure::NonFinite { field, value });
-            }
-        }
-        // A non-short-circuiting check (it vectorises); the slow search only on failure.
-        if !ranges.iter().fold(true, |ok, r| ok & r.is_finite()) {
-            let value = ranges.iter().copied().find(|r| !r.is_finite());
-            return Err(PlanFailure::NonFinite {
-                field: "sector_ranges",
-                value: value.unwrap_or(f64::NAN),
-            });
-        }
+        request.check(n)?;
         let ds = self.risk_distance;
         let goal_in_body = angle_diff(request.goal_heading, request.heading);
         let (mut goal_sum, mut dist_sum) = (0.0, 0.0);

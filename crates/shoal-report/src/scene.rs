@@ -294,26 +294,7 @@ fn draw_snapshots(
     // into an earlier one (a group that stood still, a long thin scene drawn small).
     let mut labelled: Vec<(i32, i32)> = Vec::new();
     for frame in snapshot_frames(&recording.frames, every_s) {
-        let line = style::formation(&frame.formation.map(style::kind_name).unwrap_or_default());
-        if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0) {
-            let from = pixel(chart, leader.pose.position);
-            for f in frame.vehicles.iter().filter(|v| v.id != 0) {
-                root.draw(&PathElement::new(
-                    vec![from, pixel(chart, f.pose.position)],
-                    line.stroke_width(1),
-                ))?;
-            }
-        }
-        for v in &frame.vehicles {
-            if v.pose.position.is_finite() && v.pose.heading.is_finite() {
-                draw::vehicle_marker(
-                    root,
-                    pixel(chart, v.pose.position),
-                    v.pose.heading,
-                    style::vehicle(v.id),
-                )?;
-            }
-        }
+        draw_group(root, chart, frame)?;
         // The snapshot's time, below the leader (switches are labelled above it).
         if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0)
             && leader.pose.position.is_finite()
@@ -332,6 +313,32 @@ fn draw_snapshots(
                     draw::text(10.0, &style::INK, HPos::Center),
                 ))?;
             }
+        }
+    }
+    Ok(())
+}
+
+/// The group of one frame: thin lines from the leader to each follower (coloured by the
+/// commanded formation), then a triangle per vehicle.
+fn draw_group(root: &Area<'_>, chart: &Chart<'_, '_>, frame: &Frame) -> DrawResult {
+    let line = style::formation(&frame.formation.map(style::kind_name).unwrap_or_default());
+    if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0) {
+        let from = pixel(chart, leader.pose.position);
+        for f in frame.vehicles.iter().filter(|v| v.id != 0) {
+            root.draw(&PathElement::new(
+                vec![from, pixel(chart, f.pose.position)],
+                line.stroke_width(1),
+            ))?;
+        }
+    }
+    for v in &frame.vehicles {
+        if v.pose.position.is_finite() && v.pose.heading.is_finite() {
+            draw::vehicle_marker(
+                root,
+                pixel(chart, v.pose.position),
+                v.pose.heading,
+                style::vehicle(v.id),
+            )?;
         }
     }
     Ok(())
@@ -573,40 +580,18 @@ fn draw_insets(
                 ))?;
             }
         }
-        let inside = |p: DVec2| {
-            p.is_finite()
-                && p.x >= window.min.x
-                && p.x <= window.max.x
-                && p.y >= window.min.y
-                && p.y <= window.max.y
-        };
         for frame in snapshot_frames(&recording.frames, INSET_SNAPSHOT_S) {
-            if !frame.vehicles.iter().all(|v| inside(v.pose.position)) {
-                continue;
-            }
-            if let Some(leader) = frame.vehicles.iter().find(|v| v.id == 0) {
-                let line =
-                    style::formation(&frame.formation.map(style::kind_name).unwrap_or_default());
-                let from = pixel(&chart, leader.pose.position);
-                for f in frame.vehicles.iter().filter(|v| v.id != 0) {
-                    root.draw(&PathElement::new(
-                        vec![from, pixel(&chart, f.pose.position)],
-                        line.stroke_width(1),
-                    ))?;
-                }
-            }
-            for v in &frame.vehicles {
-                if v.pose.heading.is_finite() {
-                    draw::vehicle_marker(
-                        root,
-                        pixel(&chart, v.pose.position),
-                        v.pose.heading,
-                        style::vehicle(v.id),
-                    )?;
-                }
+            if frame
+                .vehicles
+                .iter()
+                .all(|v| window.contains(v.pose.position))
+            {
+                draw_group(root, &chart, frame)?;
             }
         }
-        if let Some(p) = position_at(&recording.frames, 0, inset.time_s).filter(|&p| inside(p)) {
+        if let Some(p) =
+            position_at(&recording.frames, 0, inset.time_s).filter(|&p| window.contains(p))
+        {
             draw::switch_marker(root, pixel(&chart, p))?;
         }
     }

@@ -55,6 +55,15 @@ impl Bounds {
         }
     }
 
+    /// Whether the point is finite and inside (or on the edge).
+    pub(crate) fn contains(&self, p: DVec2) -> bool {
+        p.is_finite()
+            && p.x >= self.min.x
+            && p.x <= self.max.x
+            && p.y >= self.min.y
+            && p.y <= self.max.y
+    }
+
     pub(crate) fn overlaps(&self, other: &Self) -> bool {
         self.min.x <= other.max.x
             && other.min.x <= self.max.x

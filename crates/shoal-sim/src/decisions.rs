@@ -127,11 +127,13 @@ impl DecisionLog {
         if detail.time_s + 1e-9 < self.due_s[id] {
             return;
         }
+        let keys: Vec<Vec<u64>> = detail.hulls.iter().map(key).collect();
         let new_vertices: usize = detail
             .hulls
             .iter()
-            .filter(|h| !self.index.contains_key(&key(h)))
-            .map(|h| h.vertices().len())
+            .zip(&keys)
+            .filter(|(_, k)| !self.index.contains_key(*k))
+            .map(|(h, _)| h.vertices().len())
             .sum();
         if self.samples.len() >= MAX_DECISION_SAMPLES
             || self.vertices + new_vertices > MAX_HULL_VERTICES
@@ -143,8 +145,8 @@ impl DecisionLog {
         let hulls = detail
             .hulls
             .iter()
-            .map(|hull| {
-                let k = key(hull);
+            .zip(keys)
+            .map(|(hull, k)| {
                 if let Some(&i) = self.index.get(&k) {
                     return i;
                 }

@@ -476,12 +476,10 @@ fn a_gap_in_a_chain_that_faces_the_sonar_splits_it() {
         ]);
         let pose = Pose::new(DVec2::ZERO, 0.0);
         let scan = sonar().scan(&world, &[], &pose, &mut ChaCha8Rng::seed_from_u64(0));
-        // The set-up holds: a beam between returns saw past the walls.
-        let through = (1..scan.beam_ranges.len() - 1).any(|k| {
-            !scan.beam_hit[k] && scan.beam_hit[k - 1] && scan.beam_hit[k + 1]
-                || (!scan.beam_hit[k]
-                    && scan.beam_ranges[k] > 37.0
-                    && scan.beam_dirs_in_world()[k].y.abs() < 0.01)
+        // The set-up holds: a beam through the gap saw past the walls.
+        let through = (0..scan.beam_ranges.len()).any(|k| {
+            let d = scan.beam_dirs_in_world()[k];
+            !scan.beam_hit[k] && (d.y / d.x).abs() * 30.0 < 0.5 * gap
         });
         assert!(through, "gap {gap}: no beam saw through");
         let hulls = cluster_hulls(&scan, &PerceptionConfig::default());
